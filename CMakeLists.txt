@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(redmill VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Redundant-angle optimisation for robotic milling from impact-test campaigns")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build the redmill:: libraries as shared libraries" ON)
+option(REDMILL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(REDMILL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(REDMILL_BUILD_TOOLS "Build the redmill command line" ON)
+option(REDMILL_WERROR "Treat compiler warnings as errors" OFF)
+option(REDMILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(cmake/RedmillModule.cmake)
+include(cmake/RedmillDependencies.cmake)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string` at -O2+
+  # (GCC bug 105329, fixed in 13).
+  add_compile_options(-Wno-restrict)
+endif()
+if(REDMILL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(REDMILL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Modules, lowest layer first: modal <- fitting <- idw; robot and stability use modal's types.
+add_subdirectory(modal)
+add_subdirectory(fitting)
+add_subdirectory(idw)
+add_subdirectory(robot)
+add_subdirectory(stability)
+if(REDMILL_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(REDMILL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(REDMILL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/RedmillInstall.cmake)

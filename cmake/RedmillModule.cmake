@@ -1,0 +1,56 @@
+# redmill_add_module(NAME <name> [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [DIRECTORY <dir>])
+# One library target per module folder: every .cpp in the folder is a source, every .hpp a
+# public header installed under include/redmill/<dir>/ and included as "<dir>/file.hpp".
+function(redmill_add_module)
+  cmake_parse_arguments(ARG "" "NAME;DIRECTORY" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_DIRECTORY)
+    set(ARG_DIRECTORY ${ARG_NAME})
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  if(NOT sources)
+    return()  # module not written yet
+  endif()
+  set(target redmill_${ARG_NAME})
+  add_library(${target} ${sources} ${headers})
+  add_library(redmill::${ARG_NAME} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES
+    EXPORT_NAME ${ARG_NAME}
+    OUTPUT_NAME redmill_${ARG_NAME}
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    INSTALL_RPATH "$ORIGIN")
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/redmill>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  install(TARGETS ${target} EXPORT redmill-targets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/redmill/${ARG_DIRECTORY})
+  set_property(GLOBAL APPEND PROPERTY REDMILL_MODULES ${ARG_NAME})
+endfunction()
+
+# redmill_add_test_suite(<module> [LIBS ...]): one GoogleTest executable per tests/<module>/
+# folder. A test whose name contains "Slow" gets the label `slow`, "Fuzz" gets `fuzz`, the rest `unit`.
+function(redmill_add_test_suite module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(NOT sources OR NOT TARGET redmill::${module})
+    return()
+  endif()
+  set(target redmill_${module}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE redmill::${module} ${ARG_LIBS} redmill_test_support
+                        GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${target} PRIVATE
+    REDMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    REDMILL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  include(GoogleTest)
+  gtest_discover_tests(${target}
+    TEST_PREFIX "${module}."
+    PROPERTIES LABELS unit
+    DISCOVERY_TIMEOUT 60)
+endfunction()

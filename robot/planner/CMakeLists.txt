@@ -1,0 +1,2 @@
+redmill_add_module(NAME planner DIRECTORY robot/planner
+  PUBLIC_DEPS redmill::robot redmill::idw redmill::stability)

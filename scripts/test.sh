@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Builds redmill and runs every test: the Release suite (warnings as errors), the unit suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer, a consumer of the installed package, and the
+# format check. Installs the Debian packages it needs first. Usage: bash scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+jobs=${REDMILL_JOBS:-$(nproc)}
+step() { printf '\n== %s (%ss)\n' "$1" "$SECONDS"; }
+
+step "install Debian packages"
+bash scripts/install-deps.sh
+
+step "Release build (-Werror)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DREDMILL_WERROR=ON
+cmake --build build -j "$jobs"
+
+step "Release tests"
+(cd build && ctest -j "$jobs" --output-on-failure --timeout 900)
+
+step "AddressSanitizer + UndefinedBehaviorSanitizer build"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREDMILL_WERROR=ON \
+  -DREDMILL_SANITIZE=ON -DREDMILL_BUILD_BENCHMARKS=OFF
+cmake --build build-asan -j "$jobs"
+
+step "unit tests under the sanitizers"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 REDMILL_TEST_COUNT=${REDMILL_ASAN_TEST_COUNT:-20} \
+  ctest -j "$jobs" -L unit --output-on-failure --timeout 900)
+
+step "install and build a consumer against the installed package"
+prefix="$root/build/install-test"
+rm -rf "$prefix" build/consumer
+cmake --install build --prefix "$prefix" > /dev/null
+cmake -S tests/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH="$prefix"
+cmake --build build/consumer
+./build/consumer/redmill_consumer
+
+step "clang-format check"
+git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
+
+step "all tests passed"

@@ -1,0 +1,1 @@
+redmill_add_module(NAME stability PUBLIC_DEPS redmill::modal PRIVATE_DEPS PkgConfig::FFTW3)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(redmill_consumer LANGUAGES CXX)
+find_package(redmill CONFIG REQUIRED)
+add_executable(redmill_consumer main.cpp)
+target_link_libraries(redmill_consumer PRIVATE redmill::modal)

@@ -1,0 +1,30 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace redmill::testing {
+
+// A fresh folder under the build tree, removed when the object goes out of scope.
+class TemporaryFolder {
+ public:
+  TemporaryFolder();
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The repository's datasets/ folder (tests never read ../shared).
+std::filesystem::path datasets_dir();
+std::filesystem::path source_dir();
+
+// Seed for randomized tests: REDMILL_TEST_SEED if set, else `fallback`. Count likewise from
+// REDMILL_TEST_COUNT, so CI can run small under sanitizers and large in Release.
+unsigned test_seed(unsigned fallback);
+int test_count(int fallback);
+
+}  // namespace redmill::testing

@@ -1,0 +1,30 @@
+// The `redmill` command line: subcommands register themselves (tools/cmd_*.cpp).
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "modal/version.hpp"
+#include "tools/command_registry.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "redmill: from impact-test campaigns to the best redundant angle gamma along a "
+      "robot milling path"};
+  app.set_version_flag("--version", std::string("redmill ") + std::string(redmill::version()));
+  app.require_subcommand(1);
+  redmill::cli::setup_all_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const redmill::cli::CommandError& e) {
+    std::cerr << "redmill: " << e.what() << '\n';
+    return e.exit_code;
+  } catch (const std::exception& e) {
+    std::cerr << "redmill: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

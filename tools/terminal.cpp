@@ -1,0 +1,49 @@
+#include "tools/terminal.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "modal/atomic_write.hpp"
+#include "tools/command_registry.hpp"
+
+namespace redmill::cli {
+
+ProgressCallback terminal_progress_bar(const std::string& label) {
+  if (!::isatty(STDERR_FILENO)) return {};
+  struct State {
+    std::chrono::steady_clock::time_point last{};
+  };
+  auto state = std::make_shared<State>();
+  return [label, state](const Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool finished = p.total > 0 && p.done >= p.total;
+    if (!finished && now - state->last < std::chrono::milliseconds(100)) return true;
+    state->last = now;
+    const int width = 30;
+    const double fraction =
+        p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 0;
+    const int filled = static_cast<int>(fraction * width);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.resize(width, '.');
+    std::fprintf(stderr, "\r%s [%s] %zu/%zu %s\x1b[K", label.c_str(), bar.c_str(), p.done, p.total,
+                 p.stage.c_str());
+    if (finished) std::fprintf(stderr, "\n");
+    return true;
+  };
+}
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::cout << text;
+    if (!text.empty() && text.back() != '\n') std::cout << '\n';
+    return;
+  }
+  if (auto written = write_text_atomically(path, text); !written) {
+    throw CommandError(written.error().message);
+  }
+}
+
+}  // namespace redmill::cli

@@ -1,0 +1,17 @@
+#pragma once
+// Terminal-side helpers shared by the commands: the progress bar, JSON output, file output.
+#include <cstdio>
+#include <string>
+
+#include "modal/progress.hpp"
+
+namespace redmill::cli {
+
+// A progress callback that draws a one-line bar on stderr when stderr is a terminal and stays
+// silent otherwise (scripts, CI, pipes).
+ProgressCallback terminal_progress_bar(const std::string& label);
+
+// Writes `text` to `path` atomically, or to standard output when `path` is empty or "-".
+void write_output(const std::string& path, const std::string& text);
+
+}  // namespace redmill::cli
