@@ -33,24 +33,36 @@ function(redmill_add_module)
   set_property(GLOBAL APPEND PROPERTY REDMILL_MODULES ${ARG_NAME})
 endfunction()
 
-# redmill_add_test_suite(<module> [LIBS ...]): one GoogleTest executable per tests/<module>/
-# folder. A test whose name contains "Slow" gets the label `slow`, "Fuzz" gets `fuzz`, the rest `unit`.
+# redmill_add_test_suite(<module> [LIBS ...]): the GoogleTest executables of tests/<module>/.
+# Files named *_slow_test.cpp form a second executable labelled `slow` (Release only in CI);
+# every other *_test.cpp is labelled `unit` and also runs under the sanitizers.
 function(redmill_add_test_suite module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  if(NOT sources OR NOT TARGET redmill::${module})
+  if(NOT TARGET redmill::${module})
     return()
   endif()
-  set(target redmill_${module}_tests)
-  add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE redmill::${module} ${ARG_LIBS} redmill_test_support
-                        GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${target} PRIVATE
-    REDMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    REDMILL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  file(GLOB all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  file(GLOB slow_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_slow_test.cpp)
+  set(unit_sources ${all_sources})
+  if(slow_sources)
+    list(REMOVE_ITEM unit_sources ${slow_sources})
+  endif()
   include(GoogleTest)
-  gtest_discover_tests(${target}
-    TEST_PREFIX "${module}."
-    PROPERTIES LABELS unit
-    DISCOVERY_TIMEOUT 60)
+  foreach(kind unit slow)
+    set(sources ${${kind}_sources})
+    if(NOT sources)
+      continue()
+    endif()
+    set(target redmill_${module}_${kind}_tests)
+    add_executable(${target} ${sources})
+    target_link_libraries(${target} PRIVATE redmill::${module} ${ARG_LIBS} redmill_test_support
+                          GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${target} PRIVATE
+      REDMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      REDMILL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${target}
+      TEST_PREFIX "${module}."
+      PROPERTIES LABELS ${kind}
+      DISCOVERY_TIMEOUT 120)
+  endforeach()
 endfunction()
