@@ -9,5 +9,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/redmill-config-version.cm
 install(FILES ${PROJECT_BINARY_DIR}/redmill-config.cmake
               ${PROJECT_BINARY_DIR}/redmill-config-version.cmake
         DESTINATION ${REDMILL_CMAKE_DIR})
-install(DIRECTORY datasets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/redmill/datasets
-        PATTERN "*.py" EXCLUDE)
+if(EXISTS ${PROJECT_SOURCE_DIR}/datasets)
+  install(DIRECTORY datasets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/redmill/datasets
+          PATTERN "*.py" EXCLUDE)
+endif()
