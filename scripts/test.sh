@@ -28,10 +28,13 @@ step "unit tests under the sanitizers"
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 REDMILL_TEST_COUNT=${REDMILL_ASAN_TEST_COUNT:-20} \
   ctest -j "$jobs" -L unit --output-on-failure --timeout 900)
 
-step "install and build a consumer against the installed package"
-prefix="$root/build/install-test"
-rm -rf "$prefix" build/consumer
-cmake --install build --prefix "$prefix" > /dev/null
+step "install, move the installed tree (relocatable), build a consumer against it"
+staged="$root/build/install-staged"
+prefix="$root/build/install-moved"
+rm -rf "$staged" "$prefix" build/consumer
+cmake --install build --prefix "$staged" > /dev/null
+mv "$staged" "$prefix"
+"$prefix/bin/redmill" --version
 cmake -S tests/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH="$prefix"
 cmake --build build/consumer
 ./build/consumer/redmill_consumer
