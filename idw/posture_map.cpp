@@ -1,0 +1,472 @@
+#include "idw/posture_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <random>
+
+namespace redmill::idw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr ModalParameter kFitted[] = {ModalParameter::kFrequency, ModalParameter::kDamping,
+                                      ModalParameter::kStiffness};
+const char* const kDirectionName[] = {"x", "y"};
+
+double value_of(const Mode& m, ModalParameter p) {
+  switch (p) {
+    case ModalParameter::kFrequency:
+      return m.natural_frequency_hz;
+    case ModalParameter::kDamping:
+      return m.damping_ratio;
+    case ModalParameter::kStiffness:
+      return m.stiffness_n_per_m;
+    case ModalParameter::kMass:
+      return m.modal_mass_kg;
+  }
+  return 0.0;
+}
+
+// Completes a mode from f, zeta, k: mass and the unit-mode-shape receptance residue.
+Mode complete_mode(double f_hz, double zeta, double k) {
+  Mode m;
+  m.natural_frequency_hz = f_hz;
+  m.damping_ratio = zeta;
+  m.stiffness_n_per_m = k;
+  const double omega = 2.0 * kPi * f_hz;
+  m.modal_mass_kg = k / (omega * omega);
+  const double omega_d = omega * std::sqrt(std::max(0.0, 1.0 - zeta * zeta));
+  if (m.modal_mass_kg > 0.0 && omega_d > 0.0) {
+    m.residue = {0.0, -1.0 / (2.0 * m.modal_mass_kg * omega_d)};
+  }
+  return m;
+}
+
+std::string format_number(double v, const char* format = "%.4g") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+std::string sample_name(const std::vector<ModalSample>& samples, std::size_t s) {
+  std::string name = "sample " + std::to_string(s);
+  if (samples[s].posture_index >= 0) {
+    name += " (posture " + std::to_string(samples[s].posture_index) + ")";
+  }
+  return name;
+}
+
+Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSample>& samples,
+                                                     const MapSettings& settings) {
+  const int need = minimum_samples(settings.method);
+  if (static_cast<int>(samples.size()) < need) {
+    return fail("posture map (" + std::string(to_string(settings.method)) +
+                "): " + std::to_string(samples.size()) + " samples; the method needs at least " +
+                std::to_string(need));
+  }
+  std::array<int, kDirections> count{};
+  for (int d = 0; d < kDirections; ++d) {
+    count[d] = static_cast<int>(samples[0].modes[d].size());
+  }
+  const bool log_targets =
+      settings.method == MapMethod::kGaussianProcess && settings.gp.log_targets;
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    for (int j = 0; j < kJoints; ++j) {
+      if (!std::isfinite(samples[s].q_rad[j])) {
+        return fail("posture map: " + sample_name(samples, s) + ": joint " + std::to_string(j + 1) +
+                    " angle is not finite");
+      }
+    }
+    for (int d = 0; d < kDirections; ++d) {
+      const auto& modes = samples[s].modes[d];
+      if (static_cast<int>(modes.size()) != count[d]) {
+        return fail("posture map: " + sample_name(samples, s) + ", direction " + kDirectionName[d] +
+                    ": " + std::to_string(modes.size()) + " modes, " + sample_name(samples, 0) +
+                    " has " + std::to_string(count[d]) +
+                    " (modes are matched by index: every sample needs the same count)");
+      }
+      for (std::size_t r = 0; r < modes.size(); ++r) {
+        const Mode& m = modes[r];
+        const std::string who = "posture map: " + sample_name(samples, s) + ", direction " +
+                                kDirectionName[d] + ", mode " + std::to_string(r) + ": ";
+        if (!(m.natural_frequency_hz > 0.0) || !std::isfinite(m.natural_frequency_hz)) {
+          return fail(who + "f_hz = " + format_number(m.natural_frequency_hz) + ": must be > 0");
+        }
+        if (!(m.stiffness_n_per_m > 0.0) || !std::isfinite(m.stiffness_n_per_m)) {
+          return fail(who + "stiffness_n_per_m = " + format_number(m.stiffness_n_per_m) +
+                      ": must be > 0");
+        }
+        if (!(m.damping_ratio >= 0.0) || !(m.damping_ratio < 1.0) ||
+            (log_targets && m.damping_ratio == 0.0)) {
+          return fail(
+              who + "zeta = " + format_number(m.damping_ratio) +
+              (log_targets ? ": must be in (0, 1) for a GP of logs" : ": must be in [0, 1)"));
+        }
+      }
+    }
+  }
+  if (count[0] + count[1] == 0) return fail("posture map: the samples have no modes");
+  return count;
+}
+
+double automatic_far_distance(const std::vector<JointVector>& q, const JointMetric& metric) {
+  if (q.size() < 2) return std::numeric_limits<double>::infinity();
+  double largest = 0.0;
+  for (std::size_t a = 0; a < q.size(); ++a) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < q.size(); ++b) {
+      if (a != b) nearest = std::min(nearest, joint_distance(q[a], q[b], metric));
+    }
+    largest = std::max(largest, nearest);
+  }
+  return 2.0 * largest;
+}
+
+std::vector<double> targets(const std::vector<ModalSample>& samples, int d, int r, ModalParameter p,
+                            bool log_targets) {
+  std::vector<double> y;
+  y.reserve(samples.size());
+  for (const auto& s : samples) {
+    const double v = value_of(s.modes[d][r], p);
+    y.push_back(log_targets ? std::log(v) : v);
+  }
+  return y;
+}
+
+}  // namespace
+
+const char* to_string(MapMethod method) { return method == MapMethod::kIdw ? "idw" : "gp"; }
+
+Expected<MapMethod> parse_map_method(const std::string& text) {
+  if (text == "idw") return MapMethod::kIdw;
+  if (text == "gp" || text == "kriging") return MapMethod::kGaussianProcess;
+  return fail("map method '" + text + "': expected 'idw' or 'gp'");
+}
+
+const char* to_string(ModalParameter parameter) {
+  switch (parameter) {
+    case ModalParameter::kFrequency:
+      return "f_hz";
+    case ModalParameter::kDamping:
+      return "zeta";
+    case ModalParameter::kStiffness:
+      return "stiffness_n_per_m";
+    case ModalParameter::kMass:
+      return "modal_mass_kg";
+  }
+  return "?";
+}
+
+int minimum_samples(MapMethod method) { return method == MapMethod::kIdw ? 1 : 5; }
+
+Expected<void> MapSettings::validate() const {
+  if (auto v = idw.validate(); !v) return v;
+  if (auto v = gp.validate(); !v) return v;
+  if (!(far_distance_rad >= 0.0)) {
+    return fail("map settings: far_distance_rad = " + format_number(far_distance_rad) +
+                ": must be >= 0 (0 = automatic)");
+  }
+  return {};
+}
+
+Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
+                                       const MapSettings& settings,
+                                       const ProgressCallback& progress) {
+  if (auto v = settings.validate(); !v) return tl::unexpected(v.error());
+  auto count = check_samples(samples, settings);
+  if (!count) return tl::unexpected(count.error());
+  PostureMap map;
+  map.samples_ = std::move(samples);
+  map.settings_ = settings;
+  map.mode_count_ = *count;
+  for (const auto& s : map.samples_) map.q_.push_back(s.q_rad);
+  map.far_distance_ = settings.far_distance_rad > 0.0
+                          ? settings.far_distance_rad
+                          : automatic_far_distance(map.q_, settings.idw.metric);
+  if (settings.method != MapMethod::kGaussianProcess) return map;
+  const std::size_t total = 3 * static_cast<std::size_t>((*count)[0] + (*count)[1]);
+  for (int d = 0; d < kDirections; ++d) {
+    for (int r = 0; r < (*count)[d]; ++r) {
+      for (ModalParameter p : kFitted) {
+        if (!report(progress, {std::string("GP ") + kDirectionName[d] + " mode " +
+                                   std::to_string(r) + " " + to_string(p),
+                               map.gp_.size(), total})) {
+          return fail("posture map: cancelled");
+        }
+        GpParameterModel model;
+        model.direction = d;
+        model.mode = r;
+        model.parameter = p;
+        auto gp =
+            GaussianProcess::fit(map.q_, targets(map.samples_, d, r, p, settings.gp.log_targets),
+                                 settings.gp, &model.summary);
+        if (!gp) {
+          return fail("posture map: direction " + std::string(kDirectionName[d]) + ", mode " +
+                      std::to_string(r) + ", " + to_string(p) + ": " + gp.error().message);
+        }
+        model.gp = std::move(*gp);
+        map.gp_.push_back(std::move(model));
+      }
+    }
+  }
+  report(progress, {"GP done", total, total});
+  return map;
+}
+
+Expected<PostureMap> PostureMap::with_hyperparameters(
+    std::vector<ModalSample> samples, const MapSettings& settings,
+    const std::vector<GpHyperparameters>& hyperparameters) {
+  if (auto v = settings.validate(); !v) return tl::unexpected(v.error());
+  auto count = check_samples(samples, settings);
+  if (!count) return tl::unexpected(count.error());
+  PostureMap map;
+  map.samples_ = std::move(samples);
+  map.settings_ = settings;
+  map.mode_count_ = *count;
+  for (const auto& s : map.samples_) map.q_.push_back(s.q_rad);
+  map.far_distance_ = settings.far_distance_rad > 0.0
+                          ? settings.far_distance_rad
+                          : automatic_far_distance(map.q_, settings.idw.metric);
+  if (settings.method != MapMethod::kGaussianProcess) return map;
+  const std::size_t needed = 3 * static_cast<std::size_t>((*count)[0] + (*count)[1]);
+  if (hyperparameters.size() != needed) {
+    return fail("posture map: " + std::to_string(hyperparameters.size()) +
+                " GP hyperparameter sets; the samples' modes need " + std::to_string(needed));
+  }
+  std::size_t next = 0;
+  for (int d = 0; d < kDirections; ++d) {
+    for (int r = 0; r < (*count)[d]; ++r) {
+      for (ModalParameter p : kFitted) {
+        GpParameterModel model;
+        model.direction = d;
+        model.mode = r;
+        model.parameter = p;
+        model.summary.message = "hyperparameters given";
+        model.summary.converged = true;
+        auto gp = GaussianProcess::condition(
+            map.q_, targets(map.samples_, d, r, p, settings.gp.log_targets),
+            hyperparameters[next++], settings.gp);
+        if (!gp) {
+          return fail("posture map: direction " + std::string(kDirectionName[d]) + ", mode " +
+                      std::to_string(r) + ", " + to_string(p) + ": " + gp.error().message);
+        }
+        model.gp = std::move(*gp);
+        map.gp_.push_back(std::move(model));
+      }
+    }
+  }
+  return map;
+}
+
+MapPrediction PostureMap::predict(const JointVector& q) const {
+  MapPrediction out;
+  if (samples_.empty()) return out;
+  // Nearest sample (both methods) and the IDW weights (IDW only).
+  IdwWeights w;
+  if (settings_.method == MapMethod::kIdw) {
+    w = idw_weights(q_, q, settings_.idw);
+    out.nearest_distance_rad = w.nearest_distance;
+    out.nearest_sample = w.nearest_sample;
+    if (settings_.idw.neighbours > 0) {  // the k-subset's nearest is the global nearest
+    }
+  } else {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t s = 0; s < q_.size(); ++s) {
+      const double d = joint_distance(q_[s], q, settings_.idw.metric);
+      if (d < best) {
+        best = d;
+        out.nearest_sample = static_cast<int>(s);
+      }
+    }
+    out.nearest_distance_rad = best;
+  }
+  std::size_t model = 0;
+  for (int d = 0; d < kDirections; ++d) {
+    out.modes[d].resize(mode_count_[d]);
+    for (int r = 0; r < mode_count_[d]; ++r) {
+      PredictedMode& pm = out.modes[d][r];
+      if (settings_.method == MapMethod::kIdw) {
+        double f = 0.0, zeta = 0.0, k = 0.0;
+        for (std::size_t i = 0; i < w.sample.size(); ++i) {
+          const double a = w.weight[i];
+          if (a == 0.0) continue;
+          const Mode& m = samples_[w.sample[i]].modes[d][r];
+          f += a * m.natural_frequency_hz;
+          zeta += a * m.damping_ratio;
+          k += a * m.stiffness_n_per_m;
+        }
+        pm.mode = complete_mode(f, zeta, k);
+        continue;
+      }
+      std::array<double, 3> value{}, sd{};
+      for (int p = 0; p < 3; ++p) {
+        const GpPrediction g = gp_[model++].gp.predict(q);
+        if (settings_.gp.log_targets) {
+          value[p] = std::exp(g.mean);  // the median of the log-normal prediction
+          sd[p] = value[p] * std::sqrt(std::expm1(g.std * g.std));
+        } else {
+          value[p] = g.mean;
+          sd[p] = g.std;
+        }
+      }
+      pm.mode = complete_mode(value[0], value[1], value[2]);
+      pm.natural_frequency_std_hz = sd[0];
+      pm.damping_ratio_std = sd[1];
+      pm.stiffness_std_n_per_m = sd[2];
+      const double rel_f = sd[0] / value[0], rel_k = sd[2] / value[2];
+      pm.modal_mass_std_kg = pm.mode.modal_mass_kg * std::hypot(rel_k, 2.0 * rel_f);
+      for (int p = 0; p < 3; ++p) {
+        if (value[p] != 0.0) {
+          out.max_relative_std = std::max(out.max_relative_std, std::abs(sd[p] / value[p]));
+        }
+      }
+    }
+  }
+  if (out.nearest_distance_rad > far_distance_) {
+    out.far = true;
+    std::string text = "posture is " + format_number(out.nearest_distance_rad, "%.3f") + " rad (" +
+                       format_number(out.nearest_distance_rad * 180.0 / kPi, "%.1f") +
+                       " deg) from the nearest sample " +
+                       sample_name(samples_, out.nearest_sample) +
+                       ", beyond the map's far distance " + format_number(far_distance_, "%.3f") +
+                       " rad: the prediction is an extrapolation";
+    if (settings_.method == MapMethod::kGaussianProcess) {
+      text +=
+          "; GP relative std up to " + format_number(100.0 * out.max_relative_std, "%.1f") + " %";
+    }
+    out.warnings.push_back(text);
+  }
+  return out;
+}
+
+Expected<std::vector<ModalSample>> samples_from_campaign(const Campaign& campaign,
+                                                         bool use_ground_truth) {
+  const auto& sets = use_ground_truth ? campaign.ground_truth : campaign.modes;
+  if (sets.empty()) {
+    return fail(use_ground_truth
+                    ? "campaign has no ground-truth modes (not a synthetic campaign?)"
+                    : "campaign has no identified modes (process it first with `redmill campaign "
+                      "process`, or use the ground truth of a synthetic campaign)");
+  }
+  std::vector<ModalSample> samples;
+  for (std::size_t p = 0; p < campaign.postures.size(); ++p) {
+    ModalSample s;
+    s.posture_index = static_cast<int>(p);
+    s.q_rad = campaign.postures[p].q_rad;
+    std::array<bool, kDirections> found{};
+    for (const auto& set : sets) {
+      if (set.posture_index != static_cast<int>(p)) continue;
+      const int d = static_cast<int>(set.direction);
+      if (d >= kDirections) continue;
+      s.modes[d] = set.modes;
+      found[d] = true;
+    }
+    if (found[0] && found[1]) samples.push_back(std::move(s));
+  }
+  if (samples.empty()) {
+    return fail("campaign: no posture has modes in both x and y");
+  }
+  return samples;
+}
+
+Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& samples,
+                                               const MapSettings& settings,
+                                               const CrossValidationOptions& options,
+                                               const ProgressCallback& progress) {
+  const int n = static_cast<int>(samples.size());
+  const int need = minimum_samples(settings.method) + 1;
+  if (n < need) {
+    return fail("cross-validation (" + std::string(to_string(settings.method)) +
+                "): " + std::to_string(n) + " samples; needs at least " + std::to_string(need) +
+                " (the method's minimum plus one held out)");
+  }
+  if (options.folds < 0 || options.folds == 1) {
+    return fail("cross-validation: folds = " + std::to_string(options.folds) +
+                ": use 0 (leave-one-out) or >= 2");
+  }
+  const int folds = options.folds == 0 || options.folds >= n ? n : options.folds;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (folds < n) {
+    std::mt19937 rng(options.seed);
+    std::shuffle(order.begin(), order.end(), rng);
+  }
+  std::vector<int> fold_of(n);
+  for (int i = 0; i < n; ++i) fold_of[order[i]] = i % folds;
+
+  // The full map: validates the samples and gives the hyperparameters kept when not refitting.
+  auto full = PostureMap::build(samples, settings);
+  if (!full) return tl::unexpected(full.error());
+  std::vector<GpHyperparameters> hyper;
+  for (const auto& m : full->gp_models()) hyper.push_back(m.gp.hyperparameters());
+
+  CrossValidationResult result;
+  result.method = settings.method;
+  result.folds = folds;
+  result.samples = n;
+  result.predictions.resize(n);
+  for (int f = 0; f < folds; ++f) {
+    if (!report(progress, {"fold " + std::to_string(f + 1), static_cast<std::size_t>(f),
+                           static_cast<std::size_t>(folds)})) {
+      return fail("cross-validation: cancelled");
+    }
+    std::vector<ModalSample> train;
+    std::vector<int> held;
+    for (int i = 0; i < n; ++i) {
+      if (fold_of[i] == f) {
+        held.push_back(i);
+      } else {
+        train.push_back(samples[i]);
+      }
+    }
+    if (static_cast<int>(train.size()) < minimum_samples(settings.method)) {
+      return fail("cross-validation: fold " + std::to_string(f) + " leaves " +
+                  std::to_string(train.size()) + " training samples; too few for the method");
+    }
+    Expected<PostureMap> map =
+        settings.method == MapMethod::kGaussianProcess && !options.refit_hyperparameters
+            ? PostureMap::with_hyperparameters(std::move(train), settings, hyper)
+            : PostureMap::build(std::move(train), settings);
+    if (!map)
+      return fail("cross-validation: fold " + std::to_string(f) + ": " + map.error().message);
+    for (int i : held) {
+      const MapPrediction p = map->predict(samples[i].q_rad);
+      for (int d = 0; d < kDirections; ++d) {
+        for (const auto& pm : p.modes[d]) result.predictions[i][d].push_back(pm.mode);
+      }
+    }
+  }
+  report(progress, {"cross-validation done", static_cast<std::size_t>(folds),
+                    static_cast<std::size_t>(folds)});
+  constexpr ModalParameter kAll[] = {ModalParameter::kFrequency, ModalParameter::kDamping,
+                                     ModalParameter::kStiffness, ModalParameter::kMass};
+  for (int d = 0; d < kDirections; ++d) {
+    for (int r = 0; r < full->modes_in(d); ++r) {
+      for (ModalParameter p : kAll) {
+        ParameterError e;
+        e.direction = d;
+        e.mode = r;
+        e.parameter = p;
+        double sum = 0.0;
+        for (int i = 0; i < n; ++i) {
+          const double truth = value_of(samples[i].modes[d][r], p);
+          const double pred = value_of(result.predictions[i][d][r], p);
+          const double rel =
+              truth != 0.0 ? std::abs(pred - truth) / std::abs(truth) : std::abs(pred - truth);
+          sum += rel * rel;
+          if (rel > e.max_relative || e.worst_sample < 0) {
+            e.max_relative = rel;
+            e.worst_sample = i;
+          }
+        }
+        e.rms_relative = std::sqrt(sum / n);
+        result.errors.push_back(e);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace redmill::idw

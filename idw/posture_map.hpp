@@ -1,0 +1,147 @@
+#pragma once
+// The posture modal map: modal parameters at any joint configuration, from identified postures.
+//
+// Two methods: inverse distance weighting (the paper's; exact at the samples) and Gaussian-process
+// regression (smooth, with a predictive standard deviation). Both work per direction (x, y) and per
+// mode; modes are matched across samples BY INDEX within a direction (mode r of every sample is the
+// same physical mode; every sample must have the same number of modes in a direction, as stored,
+// e.g. sorted by frequency). Each method predicts natural frequency, damping ratio and modal
+// stiffness independently; modal mass is derived as m = k / (2 pi f)^2 so that the three stay
+// consistent, and the residue as the unit-mode-shape driving-point residue -i / (2 m omega_d).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "idw/gaussian_process.hpp"
+#include "idw/idw.hpp"
+#include "modal/campaign.hpp"
+#include "modal/error.hpp"
+#include "modal/progress.hpp"
+
+namespace redmill::idw {
+
+enum class MapMethod { kIdw = 0, kGaussianProcess = 1 };
+const char* to_string(MapMethod method);  // "idw", "gp"
+Expected<MapMethod> parse_map_method(const std::string& text);
+
+// The interpolated quantities (mass is derived, see above).
+enum class ModalParameter { kFrequency = 0, kDamping = 1, kStiffness = 2, kMass = 3 };
+const char* to_string(ModalParameter parameter);  // "f_hz", "zeta", "stiffness_n_per_m", ...
+inline constexpr int kDirections = 2;             // x, y
+
+// One identified posture.
+struct ModalSample {
+  int posture_index = -1;  // in the campaign; -1 when not from one
+  JointVector q_rad{};
+  std::array<std::vector<Mode>, kDirections> modes;  // [0] = x, [1] = y
+};
+
+struct MapSettings {
+  MapMethod method = MapMethod::kIdw;
+  IdwOptions idw;  // used by kIdw (and for the nearest-sample distance of both methods)
+  GpOptions gp;    // used by kGaussianProcess
+  // A query farther than this from every sample (IDW metric, rad) gets a warning. 0 = automatic:
+  // twice the largest nearest-neighbour distance among the samples.
+  double far_distance_rad = 0.0;
+
+  Expected<void> validate() const;
+};
+
+// Fewest samples a method accepts (GP: enough to fit 8 hyperparameters with its prior).
+int minimum_samples(MapMethod method);
+
+struct PredictedMode {
+  Mode mode;
+  // Predictive standard deviations (GP only; 0 for IDW).
+  double natural_frequency_std_hz = 0.0;
+  double damping_ratio_std = 0.0;
+  double stiffness_std_n_per_m = 0.0;
+  double modal_mass_std_kg = 0.0;
+};
+
+struct MapPrediction {
+  std::array<std::vector<PredictedMode>, kDirections> modes;
+  double nearest_distance_rad = 0.0;  // IDW metric
+  int nearest_sample = -1;
+  bool far = false;  // nearest_distance_rad > the map's far distance
+  // GP only: the largest predictive std relative to the predicted value, over every parameter.
+  double max_relative_std = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// A GP of one (direction, mode, parameter) and its fit report.
+struct GpParameterModel {
+  int direction = 0;
+  int mode = 0;
+  ModalParameter parameter = ModalParameter::kFrequency;
+  GaussianProcess gp;
+  GpFitSummary summary;
+};
+
+class PostureMap {
+ public:
+  PostureMap() = default;
+
+  // Validates samples and settings, fits the GP hyperparameters when the method needs them.
+  static Expected<PostureMap> build(std::vector<ModalSample> samples, const MapSettings& settings,
+                                    const ProgressCallback& progress = {});
+  // Rebuilds a GP map with known hyperparameters (no fit): what reading a map file does.
+  // `hyperparameters` is ordered as gp_models() is: direction, mode, parameter (f, zeta, k).
+  static Expected<PostureMap> with_hyperparameters(
+      std::vector<ModalSample> samples, const MapSettings& settings,
+      const std::vector<GpHyperparameters>& hyperparameters);
+
+  MapPrediction predict(const JointVector& q) const;
+
+  const std::vector<ModalSample>& samples() const { return samples_; }
+  const MapSettings& settings() const { return settings_; }
+  double far_distance_rad() const { return far_distance_; }
+  const std::vector<GpParameterModel>& gp_models() const { return gp_; }
+  int modes_in(int direction) const { return mode_count_[direction]; }
+
+ private:
+  std::vector<ModalSample> samples_;
+  std::vector<JointVector> q_;
+  MapSettings settings_;
+  std::array<int, kDirections> mode_count_{};
+  double far_distance_ = 0.0;
+  std::vector<GpParameterModel> gp_;
+};
+
+// Samples from a campaign: identified modes (Campaign::modes) or, when `use_ground_truth`, the
+// ground truth of a synthetic campaign. Postures without both x and y mode sets are skipped.
+Expected<std::vector<ModalSample>> samples_from_campaign(const Campaign& campaign,
+                                                         bool use_ground_truth);
+
+// Cross-validation: the map is rebuilt without each fold and predicts the held-out samples.
+struct CrossValidationOptions {
+  int folds = 0;  // 0 (or >= samples) = leave-one-out; else k-fold with shuffled assignment
+  unsigned seed = 1;
+  // GP: refit hyperparameters in every fold (true, slower, honest) or keep the full-data ones.
+  bool refit_hyperparameters = true;
+};
+
+struct ParameterError {
+  int direction = 0;
+  int mode = 0;
+  ModalParameter parameter = ModalParameter::kFrequency;
+  double rms_relative = 0.0;  // sqrt(mean((pred - true)^2 / true^2))
+  double max_relative = 0.0;
+  int worst_sample = -1;  // index into the samples
+};
+
+struct CrossValidationResult {
+  MapMethod method = MapMethod::kIdw;
+  int folds = 0;  // number of folds run (n for leave-one-out)
+  int samples = 0;
+  std::vector<ParameterError> errors;  // direction, mode, parameter (f, zeta, k, m)
+  // Held-out predictions, [sample][direction][mode].
+  std::vector<std::array<std::vector<Mode>, kDirections>> predictions;
+};
+
+Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& samples,
+                                               const MapSettings& settings,
+                                               const CrossValidationOptions& options = {},
+                                               const ProgressCallback& progress = {});
+
+}  // namespace redmill::idw
