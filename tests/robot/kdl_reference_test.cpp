@@ -95,8 +95,8 @@ TEST(KdlReference, ForwardKinematicsAndJacobianAgreeWithKdl) {
     }
     EXPECT_LT(worst_pose, 1e-9) << name << " seed " << seed;
     EXPECT_LT(worst_jac, 1e-9) << name << " seed " << seed;
-    RecordProperty(name + "_kdl_fk_max_abs_error", std::to_string(worst_pose));
-    RecordProperty(name + "_kdl_jacobian_max_abs_error", std::to_string(worst_jac));
+    RecordProperty(name + "_kdl_fk_max_abs_error", testing::sci(worst_pose));
+    RecordProperty(name + "_kdl_jacobian_max_abs_error", testing::sci(worst_jac));
   }
 }
 

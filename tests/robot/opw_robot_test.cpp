@@ -55,7 +55,7 @@ TEST(OpwForwardKinematics, MatchesKdlReferencePosesAndManipulability) {
       const double reference = row[18];
       EXPECT_NEAR(m.manipulability, reference, 1e-8 + 1e-7 * reference) << name;
     }
-    RecordProperty(name + "_fk_max_abs_error", std::to_string(worst));
+    RecordProperty(name + "_fk_max_abs_error", testing::sci(worst));
   }
 }
 
@@ -140,11 +140,11 @@ TEST(OpwInverseKinematics, ReturnsOriginalJointsAndEveryBranchRoundTrips) {
           EXPECT_EQ(s.in_limits, within_limits(robot, s.q));
         }
         worst_joint = std::max(worst_joint, best);
-        EXPECT_LT(best, 1e-7) << name << " seed " << seed << " sample " << n
+        EXPECT_LT(best, 1e-9) << name << " seed " << seed << " sample " << n
                               << " q = " << q.transpose();
       }
-      RecordProperty(name + "_ik_worst_joint_rad", std::to_string(worst_joint));
-      RecordProperty(name + "_ik_worst_pose", std::to_string(worst_pose));
+      RecordProperty(name + "_ik_worst_joint_rad", testing::sci(worst_joint));
+      RecordProperty(name + "_ik_worst_pose", testing::sci(worst_pose));
     }
   }
 }

@@ -12,6 +12,14 @@
 
 namespace redmill::robot::testing {
 
+// A measured figure for RecordProperty (std::to_string would print 0.000000).
+inline std::string sci(double value) {
+  std::ostringstream out;
+  out.precision(3);
+  out << std::scientific << value;
+  return out.str();
+}
+
 inline const std::vector<std::string>& bundled_robots() {
   static const std::vector<std::string> names{"abb_irb2400", "abb_irb6640_185_280",
                                               "kuka_kr6r700sixx"};
