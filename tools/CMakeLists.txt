@@ -1,4 +1,5 @@
 # The redmill executable: every tools/cmd_*.cpp adds one subcommand through the registry.
+add_subdirectory(cellsim)
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(redmill ${command_sources})
 set(redmill_tool_libs redmill::modal)
@@ -9,6 +10,7 @@ foreach(module fitting idw robot stability planner)
 endforeach()
 target_link_libraries(redmill PRIVATE ${redmill_tool_libs} CLI11::CLI11 nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(redmill PRIVATE redmill_cellsim)
 target_include_directories(redmill PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(redmill PRIVATE REDMILL_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
   REDMILL_INSTALLED_DATASETS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/redmill/datasets")
