@@ -1,0 +1,46 @@
+#pragma once
+// The posture map file (HDF5, schema "redmill.posture_map", version 1). Layout (every dataset has
+// a `units` attribute):
+//   /                      attributes schema, schema_version, software, software_version,
+//                          created_utc, method ("idw" | "gp"), source (campaign it came from)
+//   /settings              attributes idw_power, idw_neighbours, idw_coincidence_tolerance_rad,
+//                          wrap_angles (0|1), far_distance_rad (0 = automatic), gp_kernel,
+//                          gp_log_targets (0|1), gp_min_noise_std, gp_prior_log_sd,
+//                          gp_signal_prior_log_sd, gp_restarts, gp_max_iterations;
+//                          dataset joint_weights (6, "1")
+//   /samples               q_deg (n x 6, deg), posture_index (n, "1")
+//   /samples/x, /samples/y attribute modes (m); natural_frequency_hz (n x m, Hz),
+//                          damping_ratio (n x m, "1"), modal_mass_kg (n x m, kg),
+//                          stiffness_n_per_m (n x m, N/m)
+//   /gp                    (method gp) one row per (direction, mode, parameter), in that order:
+//                          direction (M, "1": 0=x, 1=y), mode (M, "1"), parameter (M, "1":
+//                          0=f_hz, 1=zeta, 2=stiffness_n_per_m), length_scale_rad (M x 6, rad),
+//                          signal_std (M, "1"), noise_std (M, "1") in standardised target units,
+//                          negative_log_likelihood (M, "1")
+#include <filesystem>
+#include <string>
+
+#include "idw/posture_map.hpp"
+#include "modal/atomic_write.hpp"
+#include "modal/error.hpp"
+
+namespace redmill::idw {
+
+inline constexpr const char* kMapSchema = "redmill.posture_map";
+inline constexpr int kMapSchemaVersion = 1;
+
+struct MapFileInfo {
+  std::string source;  // e.g. the campaign file name
+  std::string software_version;
+  std::string created_utc;
+};
+
+// Atomic (temporary file + fsync + rename).
+Expected<void> write_map(const std::filesystem::path& path, const PostureMap& map,
+                         const std::string& source = {}, const AtomicWriteOptions& options = {});
+
+// Validates schema, shapes and units; every error names the file and the path inside it. A GP map
+// is rebuilt from its stored hyperparameters (no refit).
+Expected<PostureMap> read_map(const std::filesystem::path& path, MapFileInfo* info = nullptr);
+
+}  // namespace redmill::idw
