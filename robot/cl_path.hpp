@@ -1,0 +1,113 @@
+#pragma once
+// Cutter-location (CL) points and the redundant angle gamma: CL point + gamma -> tool frame ->
+// TCP pose -> every joint solution; branch choice along a path by continuity; tool-path files
+// (APT CLDATA and CSV).
+//
+// Tool frame (DESIGN.md, Eqs. 1-2): in the workpiece frame, position (x, y, z) and X-Y-Z Euler
+// angles R = Rx(alpha) Ry(beta) Rz(gamma); the tool axis (I, J, K) is R's third column,
+// (sin b, -sin a cos b, cos a cos b). From the axis: beta = asin(I) in [-90, 90] deg,
+// alpha = atan2(-J, K). The reference x direction (gamma = 0) is then Rx(alpha) Ry(beta) e_x,
+// which equals the workpiece x axis projected onto the plane normal to the tool axis and
+// normalised: it varies smoothly with the axis and is undefined only when the axis is along
+// +-x of the workpiece (|I| = 1). gamma turns the frame about the tool axis from there.
+// The tool frame is the TCP frame: its z is the tool axis (I, J, K) as written in the CL file.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "modal/error.hpp"
+#include "robot/opw_robot.hpp"
+
+namespace redmill::robot {
+
+struct ClPoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m], workpiece frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();     // unit tool axis (I, J, K)
+  int line = 0;                                        // source line (1-based; 0 = not from a file)
+  bool rapid = false;                                  // reached with RAPID
+  double feed_m_per_s = 0.0;                           // last FEDRAT (0 = none given)
+};
+
+struct ToolPath {
+  std::vector<ClPoint> points;
+  std::string source;
+  int ignored_statements = 0;  // APT statements that carry no geometry (PARTNO, SPINDL, ...)
+};
+
+// R = Rx(alpha) Ry(beta) Rz(gamma) for a unit tool axis; see the header comment.
+Eigen::Matrix3d tool_orientation(const Eigen::Vector3d& axis, double gamma);
+// The tool frame of a CL point in the workpiece frame.
+Eigen::Isometry3d tool_frame(const ClPoint& point, double gamma);
+// The TCP pose in the robot base frame: robot.workpiece * tool_frame.
+Eigen::Isometry3d tcp_pose(const Robot& robot, const ClPoint& point, double gamma);
+// Every joint solution of a CL point at one gamma.
+IkResult solve_cl_point(const Robot& robot, const ClPoint& point, double gamma,
+                        const IkOptions& options = {});
+
+// ---- Branch choice by continuity ------------------------------------------------------------
+
+struct ContinuityOptions {
+  // A step whose largest joint change exceeds this is reported as a jump.
+  double max_jump_rad = 0.35;  // 20 deg
+  // Prefer solutions inside the limits (always) and not singular (when possible).
+  bool avoid_singular = true;
+};
+
+struct FollowedPath {
+  // Per step: the index into that step's IkResult::solutions, or -1 where no in-limit solution
+  // exists.
+  std::vector<int> choice;
+  std::vector<JointVector> q;
+  double max_step_rad = 0.0;  // largest joint change between consecutive chosen solutions
+  int jumps = 0;              // steps whose change exceeded max_jump_rad
+  bool continuous() const { return jumps == 0 && missing == 0; }
+  int missing = 0;  // steps without an in-limit solution
+};
+
+// Follows one branch through a sequence of IK results, each step taking the in-limit solution
+// nearest (max-abs joint difference) to the previous choice. The first step takes the one
+// nearest `seed` when given, else the non-singular in-limit solution with the smallest largest
+// |q_i|.
+FollowedPath follow_by_continuity(const std::vector<IkResult>& steps,
+                                  const std::optional<JointVector>& seed = std::nullopt,
+                                  const ContinuityOptions& options = {});
+
+// ---- Gamma sweep at one CL point -------------------------------------------------------------
+
+struct GammaSweepOptions {
+  double min_rad = -0.25 * 3.14159265358979323846;   // -45 deg
+  double max_rad = 0.25 * 3.14159265358979323846;    // +45 deg
+  double step_rad = 3.14159265358979323846 / 180.0;  // 1 deg -> 91 values
+  IkOptions ik;
+  ContinuityOptions continuity;
+  std::optional<JointVector> seed;  // start the followed branch near these joints
+};
+
+struct GammaSweep {
+  std::vector<double> gamma;  // [rad]
+  std::vector<IkResult> ik;   // all solutions at each gamma
+  FollowedPath followed;      // the branch followed by continuity
+};
+
+// Validates the range (finite, step > 0, max >= min); names the field.
+Expected<GammaSweep> sweep_gamma(const Robot& robot, const ClPoint& point,
+                                 const GammaSweepOptions& options = {});
+
+// ---- Tool-path files --------------------------------------------------------------------------
+
+// APT CLDATA: GOTO/x,y,z[,i,j,k], MULTAX[/ON|OFF], UNITS/MM|INCHES, FEDRAT/f[,MMPM|IPM],
+// RAPID (the next GOTO is a rapid move), `$` at the end of a line continues the statement on
+// the next line, `$$` starts a comment. Other major words (PARTNO, PPRINT, CUTTER, LOADTL,
+// SPINDL, COOLNT, END, FINI, ...) are counted and skipped. A GOTO with 3 values keeps the last
+// tool axis (initially +z). A malformed statement, or a zero or non-unit tool axis
+// (| |axis| - 1 | > 1e-4), is an error naming the line number. Default units: mm.
+Expected<ToolPath> parse_apt(const std::string& text, const std::string& source = "cldata");
+// CSV with the header x_mm,y_mm,z_mm,i,j,k (extra columns after these are ignored).
+Expected<ToolPath> parse_cl_csv(const std::string& text, const std::string& source = "csv");
+// By extension: .csv -> CSV, anything else -> APT.
+Expected<ToolPath> read_tool_path(const std::string& path);
+
+}  // namespace redmill::robot

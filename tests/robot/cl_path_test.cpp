@@ -1,0 +1,240 @@
+#include "robot/cl_path.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tests/robot/robot_test_support.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace redmill::robot {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// DESIGN.md's spindle bracket: R = Rz(psi) Ry(180 + beta) Rz(delta),
+// p = Rz(psi) (s sin beta, 0, a + s cos beta); beta 35, a 120 mm, s 125 mm, delta 85, psi 165.
+Eigen::Isometry3d design_bracket() {
+  const double psi = 165 * kDeg, beta = 35 * kDeg, delta = 85 * kDeg, a = 0.120, s = 0.125;
+  const Eigen::Matrix3d rz_psi = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix();
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = rz_psi *
+               Eigen::AngleAxisd(std::numbers::pi + beta, Eigen::Vector3d::UnitY()).matrix() *
+               Eigen::AngleAxisd(delta, Eigen::Vector3d::UnitZ()).matrix();
+  t.translation() = rz_psi * Eigen::Vector3d(s * std::sin(beta), 0, a + s * std::cos(beta));
+  return t;
+}
+
+TEST(ToolOrientation, IsXyzEulerWithTheAxisAsThirdColumn) {
+  std::mt19937 rng(redmill::testing::test_seed(3));
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (int n = 0; n < 200; ++n) {
+    const double alpha = u(rng), beta = u(rng), gamma = u(rng);
+    const Eigen::Vector3d axis(std::sin(beta), -std::sin(alpha) * std::cos(beta),
+                               std::cos(alpha) * std::cos(beta));
+    const Eigen::Matrix3d r = tool_orientation(axis, gamma);
+    const Eigen::Matrix3d expected = (Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()) *
+                                      Eigen::AngleAxisd(beta, Eigen::Vector3d::UnitY()) *
+                                      Eigen::AngleAxisd(gamma, Eigen::Vector3d::UnitZ()))
+                                         .toRotationMatrix();
+    EXPECT_LT((r - expected).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((r.col(2) - axis).norm(), 1e-12);
+    // Reference x (gamma = 0) = workpiece x projected onto the plane normal to the axis.
+    const Eigen::Vector3d x_ref = tool_orientation(axis, 0.0).col(0);
+    const Eigen::Vector3d projected = (Eigen::Vector3d::UnitX() - axis.x() * axis).normalized();
+    EXPECT_LT((x_ref - projected).norm(), 1e-12);
+    // gamma turns about the axis.
+    const Eigen::Matrix3d turned =
+        Eigen::AngleAxisd(gamma, axis).toRotationMatrix() * tool_orientation(axis, 0.0);
+    EXPECT_LT((turned - r).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // Axis +z: the identity at gamma = 0.
+  EXPECT_LT((tool_orientation(Eigen::Vector3d::UnitZ(), 0) - Eigen::Matrix3d::Identity()).norm(),
+            1e-15);
+}
+
+TEST(ToolOrientation, ReferenceDirectionIsStableAsTheAxisVaries) {
+  // A small change of the axis gives a proportionally small change of the whole frame.
+  Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.2, 0.9).normalized();
+  for (int n = 0; n < 100; ++n) {
+    const Eigen::Vector3d next =
+        (axis + 1e-3 * Eigen::Vector3d(std::sin(n), std::cos(3.0 * n), 0.5)).normalized();
+    const double step = (next - axis).norm();
+    const double frame_step =
+        (tool_orientation(next, 0.3) - tool_orientation(axis, 0.3)).cwiseAbs().maxCoeff();
+    EXPECT_LT(frame_step, 5.0 * step);
+    axis = next;
+  }
+}
+
+struct SweepFixture : ::testing::Test {
+  void SetUp() override {
+    robot = testing::load_bundled("abb_irb2400");
+    robot.tool = design_bracket();
+    point.position = Eigen::Vector3d(0.95, 0.0, 0.55);
+    point.axis = Eigen::Vector3d::UnitZ();
+  }
+  Robot robot;
+  ClPoint point;
+};
+
+TEST_F(SweepFixture, FollowedBranchIsContinuousAndInLimits) {
+  GammaSweepOptions options;
+  options.ik.jacobian_measures = false;
+  auto coarse = sweep_gamma(robot, point, options);
+  ASSERT_TRUE(coarse) << coarse.error().message;
+  ASSERT_EQ(coarse->gamma.size(), 91u);
+  EXPECT_NEAR(coarse->gamma.front(), -45 * kDeg, 1e-15);
+  EXPECT_NEAR(coarse->gamma.back(), 45 * kDeg, 1e-12);
+  const FollowedPath& path = coarse->followed;
+  ASSERT_TRUE(path.continuous()) << "jumps " << path.jumps << " missing " << path.missing;
+  for (std::size_t i = 0; i < coarse->gamma.size(); ++i) {
+    const IkSolution& s = coarse->ik[i].solutions[static_cast<std::size_t>(path.choice[i])];
+    EXPECT_TRUE(s.in_limits);
+    const Eigen::Isometry3d pose = forward_kinematics(robot, s.q);
+    EXPECT_LT(
+        (pose.matrix() - tcp_pose(robot, point, coarse->gamma[i]).matrix()).cwiseAbs().maxCoeff(),
+        1e-9);
+    if (i > 0) {
+      EXPECT_EQ(s.branch, coarse->ik[i - 1].solutions[path.choice[i - 1]].branch);
+    }
+  }
+  // gamma moves the wrist (the bracket is off the joint-6 axis): joint 4 swings a lot.
+  const double q4_swing = std::abs(path.q.back()[3] - path.q.front()[3]);
+  EXPECT_GT(q4_swing, 30 * kDeg);
+  // Continuity: halving the gamma step halves the largest joint step (a branch switch would
+  // not shrink).
+  options.step_rad = 0.5 * kDeg;
+  auto fine = sweep_gamma(robot, point, options);
+  ASSERT_TRUE(fine);
+  ASSERT_TRUE(fine->followed.continuous());
+  const double ratio = fine->followed.max_step_rad / path.max_step_rad;
+  EXPECT_NEAR(ratio, 0.5, 0.05) << path.max_step_rad;
+  EXPECT_LT(path.max_step_rad, 5 * kDeg);
+  RecordProperty("q4_swing_deg", testing::sci(q4_swing / kDeg));
+  RecordProperty("max_joint_step_deg_at_1deg", testing::sci(path.max_step_rad / kDeg));
+  RecordProperty("step_ratio_half_step", testing::sci(ratio));
+}
+
+TEST_F(SweepFixture, ContinuityFollowsTheSeededBranch) {
+  GammaSweepOptions options;
+  options.ik.jacobian_measures = false;
+  auto first = sweep_gamma(robot, point, options);
+  ASSERT_TRUE(first);
+  // Seed on another in-limit branch at gamma = -45: the path stays on that branch.
+  const IkResult& start = first->ik.front();
+  const int chosen = first->followed.choice.front();
+  for (std::size_t i = 0; i < start.solutions.size(); ++i) {
+    const IkSolution& s = start.solutions[i];
+    if (!s.in_limits || static_cast<int>(i) == chosen ||
+        s.branch == start.solutions[static_cast<std::size_t>(chosen)].branch) {
+      continue;
+    }
+    options.seed = s.q;
+    auto seeded = sweep_gamma(robot, point, options);
+    ASSERT_TRUE(seeded);
+    EXPECT_EQ(seeded->followed.choice.front(), static_cast<int>(i));
+    break;
+  }
+}
+
+TEST_F(SweepFixture, BadRangeIsAnError) {
+  GammaSweepOptions options;
+  options.step_rad = 0.0;
+  auto zero = sweep_gamma(robot, point, options);
+  ASSERT_FALSE(zero);
+  EXPECT_NE(zero.error().message.find("step"), std::string::npos);
+  options.step_rad = 1 * kDeg;
+  options.max_rad = -1.0;
+  EXPECT_FALSE(sweep_gamma(robot, point, options));
+}
+
+TEST_F(SweepFixture, UnreachablePointIsInfeasibleNotAnError) {
+  point.position = Eigen::Vector3d(4.0, 0.0, 0.5);
+  auto sweep = sweep_gamma(robot, point);
+  ASSERT_TRUE(sweep);
+  for (const IkResult& ik : sweep->ik) {
+    EXPECT_FALSE(ik.feasible());
+    EXPECT_FALSE(ik.reason.empty());
+  }
+  EXPECT_EQ(sweep->followed.missing, 91);
+}
+
+TEST(AptCldata, ParsesGotoUnitsContinuationCommentsFeedAndRapid) {
+  const std::string text =
+      "$$ a comment line\n"
+      "PARTNO/TEST PART\n"
+      "UNITS/MM\n"
+      "MULTAX\n"
+      "FEDRAT/MMPM,1200.0\n"
+      "GOTO/100.0,200.0,300.0,0.0,0.0,1.0\n"
+      "GOTO/110.0,  200.0, $\n"
+      "  300.0, 0.6, 0.0, $   $$ continued twice\n"
+      "0.8\n"
+      "RAPID\n"
+      "GOTO/120,200,300\n"
+      "UNITS/INCHES\n"
+      "goto/1,2,3\n"
+      "FINI\n";
+  auto path = parse_apt(text, "part.cl");
+  ASSERT_TRUE(path) << path.error().message;
+  ASSERT_EQ(path->points.size(), 4u);
+  EXPECT_LT((path->points[0].position - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 1e-15);
+  EXPECT_EQ(path->points[0].line, 6);
+  EXPECT_NEAR(path->points[0].feed_m_per_s, 1.2 / 60.0, 1e-15);
+  EXPECT_FALSE(path->points[0].rapid);
+  EXPECT_LT((path->points[1].position - Eigen::Vector3d(0.11, 0.2, 0.3)).norm(), 1e-15);
+  EXPECT_LT((path->points[1].axis - Eigen::Vector3d(0.6, 0.0, 0.8)).norm(), 1e-15);
+  EXPECT_EQ(path->points[1].line, 7);
+  // A 3-value GOTO keeps the last axis; RAPID applies to the next GOTO only.
+  EXPECT_LT((path->points[2].axis - Eigen::Vector3d(0.6, 0.0, 0.8)).norm(), 1e-15);
+  EXPECT_TRUE(path->points[2].rapid);
+  EXPECT_FALSE(path->points[3].rapid);
+  EXPECT_LT((path->points[3].position - Eigen::Vector3d(0.0254, 0.0508, 0.0762)).norm(), 1e-15);
+  EXPECT_EQ(path->ignored_statements, 2);  // PARTNO, FINI
+}
+
+TEST(AptCldata, MalformedLinesAreErrorsNamingTheLine) {
+  const auto error_of = [](const std::string& text) {
+    auto path = parse_apt(text, "bad.cl");
+    EXPECT_FALSE(path);
+    return path ? std::string() : path.error().message;
+  };
+  EXPECT_NE(error_of("UNITS/MM\nGOTO/1,2\n").find("bad.cl:2:"), std::string::npos);
+  EXPECT_NE(error_of("GOTO/1,2,3\nGOTO/1,x,3\n").find("bad.cl:2:"), std::string::npos);
+  EXPECT_NE(error_of("\n\nUNITS/FEET\n").find("bad.cl:3:"), std::string::npos);
+  EXPECT_NE(error_of("GOTO/1,2,3\n12,3,4\n").find("bad.cl:2: malformed"), std::string::npos);
+  EXPECT_NE(error_of("GOTO/1,2,$\n").find("bad.cl:1:"), std::string::npos);
+  EXPECT_NE(error_of("GOTO/1,2,3\nFEDRAT/fast\n").find("bad.cl:2:"), std::string::npos);
+  // Continuation: the statement is named by its first line.
+  EXPECT_NE(error_of("GOTO/1,2,3\nGOTO/1, $\n 2, $\n q\n").find("bad.cl:2:"), std::string::npos);
+  // Zero and non-unit axes name the line.
+  const std::string zero = error_of("GOTO/1,2,3\n\nGOTO/1,2,3,0,0,0\n");
+  EXPECT_NE(zero.find("bad.cl:3:"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("zero"), std::string::npos) << zero;
+  const std::string long_axis = error_of("GOTO/1,2,3,0,0.5,1\n");
+  EXPECT_NE(long_axis.find("bad.cl:1:"), std::string::npos) << long_axis;
+  EXPECT_NE(long_axis.find("not a unit vector"), std::string::npos) << long_axis;
+}
+
+TEST(ClCsv, ParsesAndRejectsBadRows) {
+  auto path = parse_cl_csv("x_mm,y_mm,z_mm,i,j,k\n1,2,3,0,0,1\n4,5,6,0,0.6,0.8\n", "p.csv");
+  ASSERT_TRUE(path) << path.error().message;
+  ASSERT_EQ(path->points.size(), 2u);
+  EXPECT_LT((path->points[1].position - Eigen::Vector3d(0.004, 0.005, 0.006)).norm(), 1e-15);
+  EXPECT_EQ(path->points[1].line, 3);
+  auto header = parse_cl_csv("x,y,z,i,j,k\n1,2,3,0,0,1\n", "p.csv");
+  ASSERT_FALSE(header);
+  EXPECT_NE(header.error().message.find("p.csv:1:"), std::string::npos);
+  auto axis = parse_cl_csv("x_mm,y_mm,z_mm,i,j,k\n1,2,3,0,0,1\n1,2,3,0,0,0\n", "p.csv");
+  ASSERT_FALSE(axis);
+  EXPECT_NE(axis.error().message.find("p.csv:3:"), std::string::npos);
+  auto value = parse_cl_csv("x_mm,y_mm,z_mm,i,j,k\n1,2,three,0,0,1\n", "p.csv");
+  ASSERT_FALSE(value);
+  EXPECT_NE(value.error().message.find("p.csv:2:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace redmill::robot
