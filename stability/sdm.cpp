@@ -1,0 +1,389 @@
+#include "stability/sdm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include "stability/sdm_grid.hpp"
+
+namespace redmill::stability {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Workspace: the model (modes in scaled first-order form), the grid of the current spindle
+// speed, the per-step maps of the current depth, and the Arnoldi buffers.
+struct SdmWorkspace::Impl {
+  // Cached model identity (the grid and free-flight maps are reused while it does not change).
+  MillingJob cached_job;
+  bool have_grid = false;
+  SdmOptions cached_options;
+
+  // Model: n modes, d flexible directions.
+  int n = 0;
+  int d = 0;
+  std::vector<int> mode_dir;  // flexible-direction index of each mode
+  std::vector<int> dir_of;    // physical direction (0 = x, 1 = y) of each flexible direction
+  VectorXd omega, damping2, inv_mass_omega;
+
+  StepGrid grid;
+  // Per step: P_i (2n x 2n) and the delay coefficients Qa_i, Qb_i (2n x d) stored side by side.
+  MatrixXd p_all, qa_all, qb_all;
+
+  // Matrix exponential scratch (augmented size 2n + 2d).
+  MatrixXd aug, expo, term, tmp;
+
+  // Arnoldi.
+  MatrixXd basis, hess;
+  VectorXd w, cur, next, pos;
+  Eigen::EigenSolver<MatrixXd> small_eigen;
+
+  // Dense reference.
+  MatrixXd phi, step_map, phi_tmp;
+};
+
+SdmWorkspace::SdmWorkspace() : impl_(std::make_unique<Impl>()) {}
+SdmWorkspace::~SdmWorkspace() = default;
+SdmWorkspace::SdmWorkspace(SdmWorkspace&&) noexcept = default;
+SdmWorkspace& SdmWorkspace::operator=(SdmWorkspace&&) noexcept = default;
+
+std::string SdmResult::method() const {
+  std::string m = order == SdmOrder::kFirst ? "sdm-first-order" : "sdm-zeroth-order";
+  if (eigen_solver == SdmEigenSolver::kDense) m += "-dense";
+  return m;
+}
+
+Expected<void> check(const SdmOptions& o) {
+  if (o.steps != 0 && o.steps < 2) {
+    return fail("sdm.steps = " + std::to_string(o.steps) + ": must be >= 2 (or 0 = automatic)");
+  }
+  if (o.steps > 100000) {
+    return fail("sdm.steps = " + std::to_string(o.steps) + ": must be <= 100000");
+  }
+  if (!(o.steps_per_mode_period >= 1.0) || !std::isfinite(o.steps_per_mode_period)) {
+    return fail("sdm.steps_per_mode_period = " + std::to_string(o.steps_per_mode_period) +
+                ": must be >= 1");
+  }
+  if (o.min_cutting_steps < 1) {
+    return fail("sdm.min_cutting_steps = " + std::to_string(o.min_cutting_steps) +
+                ": must be >= 1");
+  }
+  if (o.krylov_dimension < 2) {
+    return fail("sdm.krylov_dimension = " + std::to_string(o.krylov_dimension) + ": must be >= 2");
+  }
+  if (!(o.krylov_tolerance > 0.0 && o.krylov_tolerance < 1.0)) {
+    return fail("sdm.krylov_tolerance = " + std::to_string(o.krylov_tolerance) +
+                ": must lie in (0, 1)");
+  }
+  return {};
+}
+
+namespace {
+
+bool same_model(const MillingJob& a, const MillingJob& b) {
+  auto same_modes = [](const std::vector<Mode>& p, const std::vector<Mode>& q) {
+    if (p.size() != q.size()) return false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p[i].natural_frequency_hz != q[i].natural_frequency_hz ||
+          p[i].damping_ratio != q[i].damping_ratio || p[i].modal_mass_kg != q[i].modal_mass_kg) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const bool helix = a.tool.helix_rad != 0.0;
+  return a.tool.teeth == b.tool.teeth && a.tool.diameter_m == b.tool.diameter_m &&
+         a.tool.helix_rad == b.tool.helix_rad &&
+         a.coefficients.kt_n_per_m2 == b.coefficients.kt_n_per_m2 &&
+         a.coefficients.kr_n_per_m2 == b.coefficients.kr_n_per_m2 &&
+         a.cut.milling == b.cut.milling && a.cut.radial_immersion == b.cut.radial_immersion &&
+         a.cut.spindle_rpm == b.cut.spindle_rpm && a.axial_slices == b.axial_slices &&
+         (!helix || a.cut.axial_depth_m == b.cut.axial_depth_m) &&
+         same_modes(a.modes.x, b.modes.x) && same_modes(a.modes.y, b.modes.y);
+}
+
+// exp(a) into `out` by scaling and squaring with a degree-12 Taylor polynomial (the scaled
+// norm is <= 1/4, so the truncation error is below 1e-16 relative). Uses only the buffers given.
+void expm(const MatrixXd& a, MatrixXd& out, MatrixXd& term, MatrixXd& tmp) {
+  const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.25) squarings = int(std::ceil(std::log2(norm / 0.25)));
+  const double scale = std::ldexp(1.0, -squarings);
+  out.setIdentity();
+  term.setIdentity();
+  for (int j = 1; j <= 12; ++j) {
+    tmp.noalias() = term * a;
+    term = tmp * (scale / j);
+    out += term;
+  }
+  for (int s = 0; s < squarings; ++s) {
+    tmp.noalias() = out * out;
+    out.swap(tmp);
+  }
+}
+
+void set_model(SdmWorkspace::Impl& w, const MillingJob& job) {
+  w.n = int(job.modes.x.size() + job.modes.y.size());
+  w.d = int(!job.modes.x.empty()) + int(!job.modes.y.empty());
+  w.mode_dir.clear();
+  w.dir_of.clear();
+  if (!job.modes.x.empty()) w.dir_of.push_back(0);
+  if (!job.modes.y.empty()) w.dir_of.push_back(1);
+  w.omega.resize(w.n);
+  w.damping2.resize(w.n);
+  w.inv_mass_omega.resize(w.n);
+  int r = 0;
+  for (int f = 0; f < w.d; ++f) {
+    const auto& modes = w.dir_of[f] == 0 ? job.modes.x : job.modes.y;
+    for (const auto& m : modes) {
+      const double om = 2.0 * std::numbers::pi * m.natural_frequency_hz;
+      w.omega(r) = om;
+      w.damping2(r) = 2.0 * m.damping_ratio * om;
+      w.inv_mass_omega(r) = 1.0 / (m.modal_mass_kg * om);
+      w.mode_dir.push_back(f);
+      ++r;
+    }
+  }
+}
+
+// Per-step maps at depth a_p. State u = [q; q'/omega] (per mode), so that the step matrices are
+// well scaled (entries ~ omega dt) for the exponential.
+void build_step_maps(SdmWorkspace::Impl& w, double depth_m, SdmOrder order) {
+  const int n = w.n;
+  const int d = w.d;
+  const int s = 2 * n + 2 * d;
+  const int m = w.grid.steps();
+  w.p_all.resize(2 * n, 2 * n * m);
+  w.qa_all.resize(2 * n, d * m);
+  w.qb_all.resize(2 * n, d * m);
+  w.aug.resize(s, s);
+  w.expo.resize(s, s);
+  w.term.resize(s, s);
+  w.tmp.resize(s, s);
+  for (int i = 0; i < m; ++i) {
+    const double dt = w.grid.node_s[i + 1] - w.grid.node_s[i];
+    const bool cutting = w.grid.cutting[i] && depth_m > 0.0;
+    auto& e = w.aug;
+    e.setZero();
+    for (int r = 0; r < n; ++r) {
+      e(r, n + r) = w.omega(r) * dt;
+      e(n + r, r) = -w.omega(r) * dt;
+      e(n + r, n + r) = -w.damping2(r) * dt;
+    }
+    if (cutting) {
+      const Eigen::Matrix2d& h = w.grid.h_mean[i];
+      for (int r = 0; r < n; ++r) {
+        const double c = depth_m * w.inv_mass_omega(r) * dt;
+        const int fr = w.dir_of[w.mode_dir[r]];
+        for (int q = 0; q < n; ++q) e(n + r, q) -= c * h(fr, w.dir_of[w.mode_dir[q]]);
+        for (int f = 0; f < d; ++f) e(n + r, 2 * n + f) = c * h(fr, w.dir_of[f]);
+      }
+      for (int f = 0; f < d; ++f) e(2 * n + f, 2 * n + d + f) = 1.0;
+    }
+    expm(e, w.expo, w.term, w.tmp);
+    w.p_all.middleCols(2 * n * i, 2 * n) = w.expo.topLeftCorner(2 * n, 2 * n);
+    auto qa = w.qa_all.middleCols(d * i, d);
+    auto qb = w.qb_all.middleCols(d * i, d);
+    if (!cutting) {
+      qa.setZero();
+      qb.setZero();
+      continue;
+    }
+    const auto g1 = w.expo.block(0, 2 * n, 2 * n, d);
+    const auto g2 = w.expo.block(0, 2 * n + d, 2 * n, d);
+    if (order == SdmOrder::kFirst) {
+      qa = g1 - g2;  // coefficient of p(t_i - T)
+      qb = g2;       // coefficient of p(t_{i+1} - T)
+    } else {
+      qa = 0.5 * g1;
+      qb = 0.5 * g1;
+    }
+  }
+}
+
+// z_out = Phi z_in for z = [u; p(t_0 - T); ...; p(t_{m-1} - T)].
+void apply_map(SdmWorkspace::Impl& w, const double* z_in, double* z_out) {
+  const int n = w.n;
+  const int d = w.d;
+  const int m = w.grid.steps();
+  Eigen::Map<const VectorXd> u0(z_in, 2 * n);
+  w.cur = u0;
+  auto positions = [&](const VectorXd& u, double* p) {
+    for (int f = 0; f < d; ++f) p[f] = 0.0;
+    for (int r = 0; r < n; ++r) p[w.mode_dir[r]] += u(r);
+  };
+  // p(t_m - T) = p(t_0) of this period.
+  positions(w.cur, w.pos.data());
+  for (int i = 0; i < m; ++i) {
+    positions(w.cur, z_out + 2 * n + d * i);
+    w.next.noalias() = w.p_all.middleCols(2 * n * i, 2 * n) * w.cur;
+    if (w.grid.cutting[i]) {
+      Eigen::Map<const VectorXd> hi(z_in + 2 * n + d * i, d);
+      const double* hn = i + 1 < m ? z_in + 2 * n + d * (i + 1) : w.pos.data();
+      Eigen::Map<const VectorXd> hj(hn, d);
+      w.next.noalias() += w.qa_all.middleCols(d * i, d) * hi;
+      w.next.noalias() += w.qb_all.middleCols(d * i, d) * hj;
+    }
+    w.cur.swap(w.next);
+  }
+  Eigen::Map<VectorXd>(z_out, 2 * n) = w.cur;
+}
+
+// Dominant eigenvalue of the map by Arnoldi, growing the Krylov space until the dominant Ritz
+// pair has a small residual (or the space is the whole state space, where it is exact).
+std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& options, int& used) {
+  const int dim = 2 * w.n + w.d * w.grid.steps();
+  const int k_max = dim;
+  int k_target = std::min(options.krylov_dimension, k_max);
+  if (w.basis.rows() != dim || w.basis.cols() < k_target + 1) {
+    w.basis.resize(dim, std::max<int>(k_target + 1, int(w.basis.cols())));
+  }
+  w.hess.setZero(k_target + 1, k_target);
+  w.w.resize(dim);
+  w.cur.resize(2 * w.n);
+  w.next.resize(2 * w.n);
+  w.pos.resize(w.d);
+  // Deterministic, generic start vector.
+  for (int i = 0; i < dim; ++i)
+    w.basis(i, 0) = std::sin(1.0 + 0.7548776662 * (i + 1) * (i % 7 + 1));
+  w.basis.col(0).normalize();
+  int k = 0;  // vectors completed
+  std::complex<double> best{0.0, 0.0};
+  while (true) {
+    for (; k < k_target; ++k) {
+      apply_map(w, w.basis.col(k).data(), w.w.data());
+      // Modified Gram-Schmidt, twice (re-orthogonalization).
+      for (int pass = 0; pass < 2; ++pass) {
+        for (int j = 0; j <= k; ++j) {
+          const double c = w.basis.col(j).dot(w.w);
+          w.hess(j, k) += c;
+          w.w.noalias() -= c * w.basis.col(j);
+        }
+      }
+      const double beta = w.w.norm();
+      w.hess(k + 1, k) = beta;
+      const double scale = w.hess.topLeftCorner(k + 1, k + 1).cwiseAbs().maxCoeff();
+      if (beta <= 1e-14 * std::max(scale, 1e-300)) {
+        // Invariant subspace: the Ritz values are exact eigenvalues.
+        ++k;
+        w.small_eigen.compute(w.hess.topLeftCorner(k, k), false);
+        const auto& ev = w.small_eigen.eigenvalues();
+        int arg = 0;
+        ev.cwiseAbs().maxCoeff(&arg);
+        used = k;
+        best = ev(arg);
+        return best.imag() < 0 ? std::conj(best) : best;
+      }
+      w.basis.col(k + 1) = w.w / beta;
+    }
+    w.small_eigen.compute(w.hess.topLeftCorner(k, k), true);
+    const auto& ev = w.small_eigen.eigenvalues();
+    int arg = 0;
+    ev.cwiseAbs().maxCoeff(&arg);
+    best = ev(arg);
+    const Eigen::VectorXcd y = w.small_eigen.eigenvectors().col(arg);
+    const double residual = w.hess(k, k - 1) * std::abs(y(k - 1)) / y.norm();
+    if (residual <= options.krylov_tolerance * std::max(std::abs(best), 1e-300) || k >= k_max) {
+      used = k;
+      return best.imag() < 0 ? std::conj(best) : best;
+    }
+    // Grow the Krylov space.
+    const int grown = std::min(k_max, k_target + std::max(8, k_target / 2));
+    if (w.basis.cols() < grown + 1) w.basis.conservativeResize(Eigen::NoChange, grown + 1);
+    w.hess.conservativeResize(grown + 1, grown);
+    w.hess.rightCols(grown - k_target).setZero();
+    w.hess.bottomRows(grown + 1 - (k_target + 1)).setZero();
+    k_target = grown;
+  }
+}
+
+// The straightforward reference: state y_i = [u_i; p_{i-1}; ...; p_{i-m}], dense step matrices
+// D_i, Phi = D_{m-1} ... D_0 by dense products, all eigenvalues by the dense QR algorithm.
+std::complex<double> dense_dominant(SdmWorkspace::Impl& w) {
+  const int n = w.n;
+  const int d = w.d;
+  const int m = w.grid.steps();
+  const int dim = 2 * n + d * m;
+  w.phi.setIdentity(dim, dim);
+  w.step_map.resize(dim, dim);
+  w.phi_tmp.resize(dim, dim);
+  for (int i = 0; i < m; ++i) {
+    auto& D = w.step_map;
+    D.setZero();
+    D.topLeftCorner(2 * n, 2 * n) = w.p_all.middleCols(2 * n * i, 2 * n);
+    // Coefficient of p_{i-m} (history slot m-1) and p_{i-m+1} (slot m-2, or S u_i when m = 1).
+    D.block(0, 2 * n + d * (m - 1), 2 * n, d) += w.qa_all.middleCols(d * i, d);
+    if (m >= 2) {
+      D.block(0, 2 * n + d * (m - 2), 2 * n, d) += w.qb_all.middleCols(d * i, d);
+    } else {
+      for (int r = 0; r < n; ++r) D.block(0, r, 2 * n, 1) += w.qb_all.col(d * i + w.mode_dir[r]);
+    }
+    // New p_i = S u_i in slot 0; the other slots shift by one.
+    for (int r = 0; r < n; ++r) D(2 * n + w.mode_dir[r], r) = 1.0;
+    for (int j = 1; j < m; ++j) {
+      for (int f = 0; f < d; ++f) D(2 * n + d * j + f, 2 * n + d * (j - 1) + f) = 1.0;
+    }
+    w.phi_tmp.noalias() = D * w.phi;
+    w.phi.swap(w.phi_tmp);
+  }
+  Eigen::EigenSolver<MatrixXd> solver(w.phi, false);
+  const auto& ev = solver.eigenvalues();
+  int arg = 0;
+  ev.cwiseAbs().maxCoeff(&arg);
+  const std::complex<double> mu = ev(arg);
+  return mu.imag() < 0 ? std::conj(mu) : mu;
+}
+
+}  // namespace
+
+SdmResult sdm_stability_unchecked(const MillingJob& job, const SdmOptions& options,
+                                  SdmWorkspace& workspace) {
+  auto& w = workspace.impl();
+  const bool reuse = w.have_grid && w.cached_options.steps == options.steps &&
+                     w.cached_options.steps_per_mode_period == options.steps_per_mode_period &&
+                     w.cached_options.min_cutting_steps == options.min_cutting_steps &&
+                     same_model(job, w.cached_job);
+  if (!reuse) {
+    set_model(w, job);
+    build_step_grid(job, options, w.grid);
+    w.cached_job = job;
+    w.cached_options = options;
+    w.have_grid = true;
+  }
+  build_step_maps(w, job.cut.axial_depth_m, options.order);
+  SdmResult result;
+  result.order = options.order;
+  result.eigen_solver = options.eigen_solver;
+  result.steps = w.grid.steps();
+  result.cutting_steps = w.grid.cutting_steps();
+  result.map_dimension = 2 * w.n + w.d * w.grid.steps();
+  if (options.eigen_solver == SdmEigenSolver::kDense) {
+    result.critical_multiplier = dense_dominant(w);
+  } else {
+    result.critical_multiplier = arnoldi_dominant(w, options, result.krylov_dimension);
+  }
+  result.spectral_radius = std::abs(result.critical_multiplier);
+  result.stable = result.spectral_radius < 1.0;
+  return result;
+}
+
+Expected<SdmResult> sdm_stability(const MillingJob& job, const SdmOptions& options,
+                                  SdmWorkspace& workspace) {
+  if (auto ok = check(options); !ok) return tl::unexpected(ok.error());
+  auto checked = validated(job);
+  if (!checked) return tl::unexpected(checked.error());
+  if (checked->modes.x.empty() && checked->modes.y.empty()) {
+    return fail("modes: no mode in x or y (a rigid tool has no stability limit)");
+  }
+  return sdm_stability_unchecked(*checked, options, workspace);
+}
+
+Expected<SdmResult> sdm_stability(const MillingJob& job, const SdmOptions& options) {
+  SdmWorkspace workspace;
+  return sdm_stability(job, options, workspace);
+}
+
+}  // namespace redmill::stability
