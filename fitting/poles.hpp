@@ -1,0 +1,56 @@
+#pragma once
+// Pole estimation over a range of model orders: LSCE (least-squares complex exponential) and LSCF
+// (least-squares complex frequency, common denominator, z-domain).
+//
+// Model order n is the degree of the denominator polynomial for both methods.
+//  - LSCE works on the band alone: the band's N bins at f0 + k df are shifted to base band and
+//    inverse-transformed into a complex impulse response sampled at the band's own interval
+//    dt = 1 / (N df); f0 need not be a multiple of df (the shift removes it exactly). The
+//    autoregression has complex coefficients, so order n gives up to n in-band poles.
+//  - LSCF uses real coefficients and z = exp(-i omega dt), dt = 1 / (2 f_hi), so order n gives up
+//    to n / 2 conjugate pairs. Its normal equations are reduced (numerator eliminated) and summed
+//    over the FRFs: one common denominator.
+// Several FRFs (columns of the band) share the poles in both methods.
+#include <complex>
+#include <string_view>
+#include <vector>
+
+#include "fitting/band.hpp"
+#include "modal/error.hpp"
+
+namespace redmill::fitting {
+
+enum class PoleMethod { kLsce = 0, kLscf = 1 };
+std::string_view to_string(PoleMethod method);  // "lsce", "lscf"
+
+// A continuous-time pole s = -sigma + i omega_d (rad/s), upper half plane.
+struct Pole {
+  std::complex<double> s;
+  double natural_frequency_hz() const;  // |s| / 2 pi
+  double damped_frequency_hz() const;   // Im s / 2 pi
+  double damping_ratio() const;         // -Re s / |s|
+};
+
+struct PoleSweepOptions {
+  PoleMethod method = PoleMethod::kLsce;
+  int min_order = 2;   // first model order of the sweep
+  int max_order = 40;  // last model order of the sweep
+  int order_step = 2;
+  // Poles kept: 0 < zeta < max_damping_ratio and damped frequency inside the band.
+  double max_damping_ratio = 0.5;
+
+  Expected<void> validate() const;  // names the field and value at fault
+};
+
+struct PoleSweep {
+  PoleMethod method = PoleMethod::kLsce;
+  std::vector<int> orders;               // model orders, increasing
+  std::vector<std::vector<Pole>> poles;  // physical in-band poles per order, by frequency
+  double dt_s = 0.0;                     // sampling interval of the z-domain model
+};
+
+// Estimates the poles of every model order in the sweep. Fails if the band has fewer bins than
+// the largest order needs.
+Expected<PoleSweep> estimate_poles(const FrfBand& band, const PoleSweepOptions& options);
+
+}  // namespace redmill::fitting

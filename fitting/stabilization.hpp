@@ -1,0 +1,73 @@
+#pragma once
+// Stabilization diagram over model orders and automatic pole selection.
+//
+// A pole at order n is compared with the nearest pole (in frequency) of the previous order of the
+// sweep: it is stable in frequency when |df| / f < frequency_tolerance, in damping when
+// |dzeta| / zeta < damping_tolerance and in residue when |dA| / |A| < residue_tolerance (A: LSFD
+// residue on the first FRF with that order's poles). A pole stable in all three is "stable".
+#include <string>
+#include <vector>
+
+#include "fitting/band.hpp"
+#include "fitting/poles.hpp"
+#include "modal/error.hpp"
+
+namespace redmill::fitting {
+
+struct StabilizationOptions {
+  double frequency_tolerance = 0.01;  // relative
+  double damping_tolerance = 0.05;    // relative
+  double residue_tolerance = 0.05;    // relative; <= 0 turns the residue criterion off
+};
+
+struct DiagramPole {
+  Pole pole;
+  std::complex<double> residue{0.0, 0.0};  // receptance residue on the first FRF
+  bool frequency_stable = false;
+  bool damping_stable = false;
+  bool residue_stable = false;
+  bool stable() const { return frequency_stable && damping_stable && residue_stable; }
+};
+
+struct StabilizationDiagram {
+  PoleMethod method = PoleMethod::kLsce;
+  std::vector<int> orders;
+  std::vector<std::vector<DiagramPole>> poles;  // per order
+  std::size_t stable_count() const;
+};
+
+StabilizationDiagram build_stabilization_diagram(const FrfBand& band, const PoleSweep& sweep,
+                                                 const StabilizationOptions& options = {});
+
+struct PoleSelectionOptions {
+  // Requested frequencies (Hz). Empty: select automatically from clusters of stable poles.
+  std::vector<double> near_hz;
+  // With near_hz: also model the automatically found modes away from the requested ones.
+  bool keep_companions = true;
+  double near_tolerance =
+      0.05;  // a requested mode takes stable poles within this relative distance
+  // A requested mode with no fully stable pole near it may fall back to poles stable in frequency
+  // and residue (damping not settled); the selection then carries a warning.
+  bool near_allow_frequency_stable = true;
+  double cluster_width = 0.005;  // relative frequency gap that ends a cluster
+  // Automatic selection keeps clusters with at least this many stable poles and at least this
+  // fraction of the diagram's orders.
+  int min_cluster_size = 3;
+  double min_cluster_fraction = 0.3;
+};
+
+struct PoleSelection {
+  std::vector<Pole> poles;            // by frequency
+  std::vector<int> cluster_sizes;     // stable poles behind each selected pole
+  std::vector<std::string> problems;  // e.g. "no stable pole within 5% of 250 Hz"
+  std::vector<std::string> warnings;  // e.g. a requested mode taken from frequency-stable poles
+  // With near_hz: the other automatically found modes, kept in the model (so that they do not
+  // bias the requested ones) but not reported as modes.
+  std::vector<Pole> companions;
+  bool ok() const { return problems.empty() && !poles.empty(); }
+};
+
+PoleSelection select_poles(const StabilizationDiagram& diagram,
+                           const PoleSelectionOptions& options = {});
+
+}  // namespace redmill::fitting

@@ -1,0 +1,1 @@
+redmill_add_test_suite(fitting LIBS Ceres::ceres)

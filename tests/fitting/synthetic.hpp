@@ -1,0 +1,56 @@
+#pragma once
+// Analytic FRFs of a sum of modes with known parameters, for the fitting tests.
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "modal/campaign.hpp"
+
+namespace redmill::fitting::testing {
+
+struct TrueMode {
+  double f_hz;
+  double zeta;
+  double mass_kg;
+};
+
+inline const std::vector<TrueMode> kTwoModes = {{120.0, 0.02, 1.5}, {380.0, 0.035, 0.8}};
+
+// Receptance sum_r 1 / (m_r (w_r^2 - w^2 + 2 i zeta_r w_r w)) times (iw)^p for the form, with an
+// extra decay `extra_sigma` (1/s) added to every pole (what an exponential window does), on the
+// grid f0 + k df, k < n. Gaussian noise of `noise_fraction` of the peak magnitude on re and im.
+inline Frf make_frf(const std::vector<TrueMode>& modes, FrfForm form, double f0, double df, int n,
+                    double noise_fraction = 0.0, unsigned seed = 1, double extra_sigma = 0.0) {
+  Frf frf;
+  frf.form = form;
+  frf.f_hz.resize(n);
+  frf.values.resize(n);
+  const int p = form == FrfForm::kReceptance ? 0 : form == FrfForm::kMobility ? 1 : 2;
+  for (int k = 0; k < n; ++k) {
+    const double f = f0 + df * k;
+    const double w = 2.0 * std::numbers::pi * f;
+    const std::complex<double> iw(0.0, w);
+    std::complex<double> h(0.0, 0.0);
+    for (const auto& m : modes) {
+      const double wn = 2.0 * std::numbers::pi * m.f_hz;
+      const double wd = wn * std::sqrt(1.0 - m.zeta * m.zeta);
+      const std::complex<double> s(-m.zeta * wn - extra_sigma, wd);
+      const std::complex<double> a(0.0, -1.0 / (2.0 * m.mass_kg * wd));
+      h += a / (iw - s) + std::conj(a) / (iw - std::conj(s));
+    }
+    for (int q = 0; q < p; ++q) h *= iw;
+    frf.f_hz(k) = f;
+    frf.values(k) = h;
+  }
+  if (noise_fraction > 0.0) {
+    const double sd = noise_fraction * frf.values.cwiseAbs().maxCoeff();
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> normal(0.0, sd);
+    for (int k = 0; k < n; ++k) frf.values(k) += std::complex<double>(normal(rng), normal(rng));
+  }
+  return frf;
+}
+
+}  // namespace redmill::fitting::testing
