@@ -1,0 +1,379 @@
+#include "modal/frf_estimation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <string>
+
+#include "modal/real_fft.hpp"
+
+namespace redmill {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+int derivative_order(ResponseQuantity quantity) {
+  switch (quantity) {
+    case ResponseQuantity::kDisplacement:
+      return 0;
+    case ResponseQuantity::kVelocity:
+      return 1;
+    case ResponseQuantity::kAcceleration:
+      return 2;
+  }
+  return 0;
+}
+
+int derivative_order(FrfForm form) {
+  switch (form) {
+    case FrfForm::kReceptance:
+      return 0;
+    case FrfForm::kMobility:
+      return 1;
+    case FrfForm::kAccelerance:
+      return 2;
+  }
+  return 0;
+}
+
+Expected<void> check_finite(const Eigen::VectorXd& values, const std::string& where) {
+  for (Eigen::Index k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(values[k])) {
+      return fail(where + " sample " + std::to_string(k) + " is " + number(values[k]));
+    }
+  }
+  return {};
+}
+
+// Moves the samples by `shift` (positive: later), filling with zeros.
+Eigen::VectorXd shifted(const Eigen::VectorXd& values, Eigen::Index shift) {
+  const Eigen::Index n = values.size();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
+  if (shift >= 0) {
+    if (shift < n) out.tail(n - shift) = values.head(n - shift);
+  } else if (-shift < n) {
+    out.head(n + shift) = values.tail(n + shift);
+  }
+  return out;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 == 1 ? values[m] : 0.5 * (values[m - 1] + values[m]);
+}
+
+}  // namespace
+
+Expected<void> FrfOptions::validate() const {
+  if (!(force_window_fraction >= 0.0 && force_window_fraction <= 1.0)) {
+    return fail("force_window_fraction " + number(force_window_fraction) +
+                " must lie in [0, 1] (0: no force window)");
+  }
+  if (!(force_window_taper_fraction >= 0.0 && force_window_taper_fraction <= 1.0)) {
+    return fail("force_window_taper_fraction " + number(force_window_taper_fraction) +
+                " must lie in [0, 1]");
+  }
+  if (!(exp_window_final_value > 0.0 && exp_window_final_value <= 1.0)) {
+    return fail("exp_window_final_value " + number(exp_window_final_value) +
+                " must lie in (0, 1] (1: no exponential window)");
+  }
+  if (!(trigger_level_fraction > 0.0 && trigger_level_fraction <= 1.0)) {
+    return fail("trigger_level_fraction " + number(trigger_level_fraction) + " must lie in (0, 1]");
+  }
+  if (pretrigger_samples < -1) {
+    return fail("pretrigger_samples " + std::to_string(pretrigger_samples) +
+                " must be -1 (the record's own) or >= 0");
+  }
+  if (!(max_frequency_hz >= 0.0) || !std::isfinite(max_frequency_hz)) {
+    return fail("max_frequency_hz " + number(max_frequency_hz) + " must be >= 0 (0: Nyquist)");
+  }
+  return {};
+}
+
+std::complex<double> frf_conversion_factor(ResponseQuantity measured, FrfForm form, double omega,
+                                           double sigma) {
+  const int power = derivative_order(form) - derivative_order(measured);
+  const std::complex<double> i_omega(sigma, omega);
+  std::complex<double> factor(1.0, 0.0);
+  for (int k = 0; k < std::abs(power); ++k) factor *= i_omega;
+  return power >= 0 ? factor : 1.0 / factor;
+}
+
+Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
+                                 const FrfOptions& options) {
+  if (auto valid = options.validate(); !valid) return tl::unexpected(valid.error());
+  if (records.empty()) return fail("no records to estimate an FRF from");
+  const ImpactRecord& first = records.front();
+  const Eigen::Index n = first.force.size();
+  const double fs = first.sample_rate_hz;
+
+  // Input checks and conversion to SI.
+  std::vector<Eigen::VectorXd> forces(records.size());
+  std::vector<Eigen::VectorXd> responses(records.size());
+  std::vector<double> peaks(records.size());
+  for (std::size_t h = 0; h < records.size(); ++h) {
+    const ImpactRecord& r = records[h];
+    const std::string where = "record " + std::to_string(h);
+    if (!(r.sample_rate_hz > 0.0) || !std::isfinite(r.sample_rate_hz)) {
+      return fail(where + ": sample_rate_hz " + number(r.sample_rate_hz) + " must be positive");
+    }
+    if (r.force.size() != r.response.size()) {
+      return fail(where + ": force has " + std::to_string(r.force.size()) +
+                  " samples but response has " + std::to_string(r.response.size()));
+    }
+    if (r.force.size() < 4) {
+      return fail(where + ": " + std::to_string(r.force.size()) + " samples (need at least 4)");
+    }
+    if (r.force.size() != n || r.sample_rate_hz != fs) {
+      return fail(where + ": " + std::to_string(r.force.size()) + " samples at " +
+                  number(r.sample_rate_hz) + " Hz, but record 0 has " + std::to_string(n) + " at " +
+                  number(fs) + " Hz; hits averaged together must match");
+    }
+    if (r.response_quantity != first.response_quantity) {
+      return fail(where + ": response quantity " + std::string(to_string(r.response_quantity)) +
+                  " differs from record 0 (" + std::string(to_string(first.response_quantity)) +
+                  ")");
+    }
+    if (auto ok = check_finite(r.force, where + ": force"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = check_finite(r.response, where + ": response"); !ok) {
+      return tl::unexpected(ok.error());
+    }
+    double force_scale = 1.0;
+    double response_scale = 1.0;
+    if (r.force_unit == ChannelUnit::kVolt) {
+      if (!(r.force_sensitivity_v_per_n > 0.0)) {
+        return fail(where + ": force is in volts but force_sensitivity_v_per_n is " +
+                    number(r.force_sensitivity_v_per_n));
+      }
+      force_scale = 1.0 / r.force_sensitivity_v_per_n;
+    }
+    if (r.response_unit == ChannelUnit::kVolt) {
+      if (!(r.response_sensitivity_v_per_si > 0.0)) {
+        return fail(where + ": response is in volts but response_sensitivity_v_per_si is " +
+                    number(r.response_sensitivity_v_per_si));
+      }
+      response_scale = 1.0 / r.response_sensitivity_v_per_si;
+    }
+    forces[h] = r.force * force_scale;
+    responses[h] = r.response * response_scale;
+    peaks[h] = forces[h].cwiseAbs().maxCoeff();
+    if (!(peaks[h] > 0.0)) return fail(where + ": force is zero in every sample");
+  }
+  const double median_peak = median(peaks);
+
+  // Windows.
+  const double decay_per_s =
+      options.exp_window_final_value < 1.0
+          ? -std::log(options.exp_window_final_value) * fs / static_cast<double>(n - 1)
+          : 0.0;
+  Eigen::VectorXd exp_window(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    exp_window[k] = std::exp(-decay_per_s * static_cast<double>(k) / fs);
+  }
+  Eigen::VectorXd force_window = Eigen::VectorXd::Ones(n);
+  if (options.force_window_fraction > 0.0 && options.force_window_fraction < 1.0) {
+    const auto kept = static_cast<Eigen::Index>(
+        std::ceil(options.force_window_fraction * static_cast<double>(n)));
+    const auto taper = static_cast<Eigen::Index>(
+        std::round(options.force_window_taper_fraction * static_cast<double>(n)));
+    for (Eigen::Index k = kept; k < n; ++k) {
+      const Eigen::Index j = k - kept + 1;  // 1 ... taper inside the taper
+      force_window[k] = j <= taper ? 0.5 * (1.0 + std::cos(kPi * static_cast<double>(j) /
+                                                           static_cast<double>(taper + 1)))
+                                   : 0.0;
+    }
+  }
+
+  FrfResult result;
+  result.hits.resize(records.size());
+  RealFft fft(static_cast<int>(n));
+  const Eigen::Index bins = n / 2 + 1;
+  Eigen::VectorXd gff = Eigen::VectorXd::Zero(bins);
+  Eigen::VectorXd gxx = Eigen::VectorXd::Zero(bins);
+  Eigen::VectorXcd gfx = Eigen::VectorXcd::Zero(bins);
+  Eigen::VectorXcd force_spectrum;
+  Eigen::VectorXcd response_spectrum;
+  for (std::size_t h = 0; h < records.size(); ++h) {
+    const ImpactRecord& r = records[h];
+    Eigen::VectorXd force = std::move(forces[h]);
+    Eigen::VectorXd response = std::move(responses[h]);
+    if (options.align_trigger) {
+      const int target =
+          options.pretrigger_samples >= 0 ? options.pretrigger_samples : r.pretrigger_samples;
+      if (target > 0 || options.pretrigger_samples == 0) {
+        Eigen::Index trigger = 0;
+        const double level = options.trigger_level_fraction * peaks[h];
+        while (trigger < n && std::abs(force[trigger]) < level) ++trigger;
+        const Eigen::Index shift = static_cast<Eigen::Index>(target) - trigger;
+        if (shift != 0) {
+          force = shifted(force, shift);
+          response = shifted(response, shift);
+        }
+      }
+    }
+    const Eigen::VectorXd response_windowed = response.cwiseProduct(exp_window);
+    HitQualityReport report = assess_hit(r, force, response_windowed,
+                                         records.size() > 1 ? median_peak : 0.0, options.quality);
+    if (!options.reject_bad_hits && !report.assessment.accepted) {
+      report.assessment.reason += " (averaged anyway)";
+    }
+    const bool use = report.assessment.accepted || !options.reject_bad_hits;
+    result.hits[h] = report;
+    if (!use) continue;
+    ++result.accepted;
+    const Eigen::VectorXd force_windowed =
+        force.cwiseProduct(force_window).cwiseProduct(exp_window);
+    fft.forward(force_windowed, force_spectrum);
+    fft.forward(response_windowed, response_spectrum);
+    gff += force_spectrum.cwiseAbs2();
+    gxx += response_spectrum.cwiseAbs2();
+    gfx += force_spectrum.conjugate().cwiseProduct(response_spectrum);
+  }
+
+  Frf& frf = result.frf;
+  frf.form = options.form;
+  frf.estimator = options.estimator;
+  frf.excitation_direction = first.excitation_direction;
+  frf.response_direction = first.response_direction;
+  frf.windows.force_window_fraction = options.force_window_fraction;
+  frf.windows.exp_window_final_value = options.exp_window_final_value;
+  frf.windows.exp_window_decay_per_s = decay_per_s;
+  frf.averages = result.accepted;
+  if (result.accepted == 0) {
+    result.message = "no hit accepted:";
+    for (std::size_t h = 0; h < result.hits.size(); ++h) {
+      result.message += " record " + std::to_string(h) + " " + result.hits[h].assessment.reason +
+                        (h + 1 < result.hits.size() ? "," : "");
+    }
+    return result;
+  }
+
+  Eigen::Index last = bins - 1;
+  if (options.max_frequency_hz > 0.0) {
+    last = std::min<Eigen::Index>(
+        last, static_cast<Eigen::Index>(
+                  std::floor(options.max_frequency_hz * static_cast<double>(n) / fs + 1e-9)));
+  }
+  const bool divides = derivative_order(options.form) < derivative_order(first.response_quantity);
+  const Eigen::Index begin = divides ? 1 : 0;
+  const Eigen::Index count = std::max<Eigen::Index>(0, last - begin + 1);
+  frf.f_hz.resize(count);
+  frf.values.resize(count);
+  frf.coherence.resize(count);
+  for (Eigen::Index j = 0; j < count; ++j) {
+    const Eigen::Index k = begin + j;
+    const double f = static_cast<double>(k) * fs / static_cast<double>(n);
+    std::complex<double> h;
+    switch (options.estimator) {
+      case FrfEstimator::kH1:
+        h = gfx[k] / gff[k];
+        break;
+      case FrfEstimator::kH2:
+        h = gxx[k] / std::conj(gfx[k]);
+        break;
+      case FrfEstimator::kHv: {
+        // Total least squares; the two algebraically equal forms avoid the cancellation in
+        // d + root when d < 0.
+        const double d = gxx[k] - gff[k];
+        const double root = std::sqrt(d * d + 4.0 * std::norm(gfx[k]));
+        h = d > 0.0 ? (d + root) / (2.0 * std::conj(gfx[k])) : 2.0 * gfx[k] / (root - d);
+        break;
+      }
+    }
+    frf.f_hz[j] = f;
+    frf.values[j] = h * frf_conversion_factor(first.response_quantity, options.form, 2.0 * kPi * f,
+                                              decay_per_s);
+    const double denominator = gff[k] * gxx[k];
+    frf.coherence[j] = denominator > 0.0 ? std::min(1.0, std::norm(gfx[k]) / denominator) : 0.0;
+  }
+  return result;
+}
+
+Expected<FrfResult> estimate_posture_frf(const Campaign& campaign, int posture_index,
+                                         Direction direction, const FrfOptions& options) {
+  if (posture_index < 0 || posture_index >= static_cast<int>(campaign.postures.size())) {
+    return fail("posture index " + std::to_string(posture_index) +
+                " is not a posture (campaign has " + std::to_string(campaign.postures.size()) +
+                ")");
+  }
+  std::vector<ImpactRecord> hits;
+  std::vector<std::size_t> indices;
+  for (std::size_t k = 0; k < campaign.records.size(); ++k) {
+    const ImpactRecord& r = campaign.records[k];
+    if (r.posture_index == posture_index && r.excitation_direction == direction &&
+        r.response_direction == direction) {
+      hits.push_back(r);
+      indices.push_back(k);
+    }
+  }
+  if (hits.empty()) {
+    return fail("posture index " + std::to_string(posture_index) + " has no records in direction " +
+                std::string(to_string(direction)));
+  }
+  auto result = estimate_frf(hits, options);
+  if (!result) {
+    // Name the record by its index in the campaign, not by its position among the hits.
+    std::string message = result.error().message;
+    if (message.rfind("record ", 0) == 0) {
+      const std::size_t space = message.find_first_of(":", 7);
+      const std::size_t local = std::stoul(message.substr(7, space - 7));
+      message = "record " + std::to_string(indices[local]) + message.substr(space);
+    }
+    return fail("posture index " + std::to_string(posture_index) + " direction " +
+                std::string(to_string(direction)) + ": " + message);
+  }
+  return result;
+}
+
+Expected<CampaignFrfSummary> estimate_campaign_frfs(Campaign& campaign, const FrfOptions& options,
+                                                    const ProgressCallback& progress) {
+  CampaignFrfSummary summary;
+  std::vector<HitAssessment> assessments(campaign.records.size());
+  std::vector<PostureFrf> frfs;
+  const std::size_t total = campaign.postures.size() * 3;
+  std::size_t done = 0;
+  for (int p = 0; p < static_cast<int>(campaign.postures.size()); ++p) {
+    for (Direction d : {Direction::kX, Direction::kY, Direction::kZ}) {
+      ++done;
+      std::vector<std::size_t> indices;
+      for (std::size_t k = 0; k < campaign.records.size(); ++k) {
+        const ImpactRecord& r = campaign.records[k];
+        if (r.posture_index == p && r.excitation_direction == d && r.response_direction == d) {
+          indices.push_back(k);
+        }
+      }
+      if (indices.empty()) continue;
+      if (!report(progress, {"posture " + std::to_string(p) + " " + std::string(to_string(d)), done,
+                             total})) {
+        summary.cancelled = true;
+        return summary;
+      }
+      auto result = estimate_posture_frf(campaign, p, d, options);
+      if (!result) return tl::unexpected(result.error());
+      for (std::size_t j = 0; j < indices.size(); ++j) {
+        assessments[indices[j]] = result->hits[j].assessment;
+        summary.hits_rejected += result->hits[j].assessment.accepted ? 0 : 1;
+      }
+      if (!result->ok()) {
+        summary.skipped.push_back("posture " + std::to_string(p) + " " + std::string(to_string(d)) +
+                                  ": " + result->message);
+        continue;
+      }
+      frfs.push_back({p, std::move(result->frf)});
+    }
+  }
+  campaign.frfs = std::move(frfs);
+  campaign.hit_assessments = std::move(assessments);
+  summary.frfs = static_cast<int>(campaign.frfs.size());
+  return summary;
+}
+
+}  // namespace redmill

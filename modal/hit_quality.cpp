@@ -1,0 +1,166 @@
+#include "modal/hit_quality.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "modal/real_fft.hpp"
+
+namespace redmill {
+namespace {
+
+// Samples within `tolerance` (relative) of the rail `range`.
+int samples_at_rail(const Eigen::VectorXd& values, double range, double tolerance) {
+  if (!(range > 0.0)) return 0;
+  int count = 0;
+  const double level = range * (1.0 - tolerance);
+  for (double v : values) count += std::abs(v) >= level ? 1 : 0;
+  return count;
+}
+
+// Longest run of consecutive samples at the channel's extreme value (a flat top).
+int flat_top_run(const Eigen::VectorXd& values, double tolerance) {
+  if (values.size() == 0) return 0;
+  const double extreme = values.cwiseAbs().maxCoeff();
+  if (!(extreme > 0.0)) return 0;
+  const double level = extreme * (1.0 - tolerance);
+  int best = 0;
+  int run = 0;
+  double run_sign = 0.0;
+  for (double v : values) {
+    const double sign = v >= 0.0 ? 1.0 : -1.0;
+    if (std::abs(v) >= level && (run == 0 || sign == run_sign)) {
+      run_sign = sign;
+      ++run;
+    } else if (std::abs(v) >= level) {
+      run_sign = sign;
+      run = 1;
+    } else {
+      run = 0;
+    }
+    best = std::max(best, run);
+  }
+  return best;
+}
+
+double tail_rms(const Eigen::VectorXd& values, double fraction) {
+  const Eigen::Index n = values.size();
+  const Eigen::Index count = std::clamp<Eigen::Index>(
+      static_cast<Eigen::Index>(std::ceil(fraction * static_cast<double>(n))), 1, n);
+  return std::sqrt(values.tail(count).squaredNorm() / static_cast<double>(count));
+}
+
+}  // namespace
+
+double force_spectrum_dip_ratio(const Eigen::VectorXd& force_n, double band_db, int padding) {
+  if (force_n.size() < 8) return 1.0;
+  padding = std::max(1, padding);
+  Eigen::VectorXd padded = Eigen::VectorXd::Zero(force_n.size() * padding);
+  padded.head(force_n.size()) = force_n;
+  RealFft fft(static_cast<int>(padded.size()));
+  Eigen::VectorXcd spectrum;
+  fft.forward(padded, spectrum);
+  // Bins below the first unpadded bin are left out: a DC offset would dominate them.
+  const Eigen::VectorXd magnitude = spectrum.tail(spectrum.size() - padding).cwiseAbs();
+  const Eigen::Index bins = magnitude.size();
+  const double reference = magnitude.head(std::min<Eigen::Index>(bins, 4)).maxCoeff();
+  if (!(reference > 0.0)) return 1.0;
+  const double floor = reference * std::pow(10.0, -band_db / 20.0);
+  Eigen::Index last = 0;  // last bin still within the band
+  for (Eigen::Index k = 0; k < bins; ++k) {
+    if (magnitude[k] >= floor) last = k;
+  }
+  double dip = 1.0;
+  double envelope = 0.0;  // max of |F| from k to `last`: the upper envelope seen from the right
+  for (Eigen::Index k = last; k >= 0; --k) {
+    envelope = std::max(envelope, magnitude[k]);
+    dip = std::min(dip, magnitude[k] / envelope);
+  }
+  return dip;
+}
+
+HitQualityReport assess_hit(const ImpactRecord& record, const Eigen::VectorXd& force_n,
+                            const Eigen::VectorXd& response, double median_peak_n,
+                            const HitQualityOptions& options) {
+  HitQualityReport report;
+  const Eigen::Index n = force_n.size();
+  if (n == 0) {
+    report.assessment = {false, "empty", 0.0};
+    return report;
+  }
+  Eigen::Index peak_index = 0;
+  force_n.cwiseAbs().maxCoeff(&peak_index);
+  const double sign = force_n[peak_index] >= 0.0 ? 1.0 : -1.0;
+  const double peak = std::abs(force_n[peak_index]);
+  report.peak_index = static_cast<int>(peak_index);
+  report.assessment.peak_force_n = peak;
+  const double fs = record.sample_rate_hz;
+
+  // Trigger: first sample reaching 5 % of the peak (for the report).
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (std::abs(force_n[k]) >= 0.05 * peak) {
+      report.trigger_index = static_cast<int>(k);
+      break;
+    }
+  }
+
+  // Time-domain second pulse: same sign as the main pulse, after the main pulse has ended.
+  Eigen::Index end = peak_index;
+  while (end < n && sign * force_n[end] >= options.pulse_end_fraction * peak) ++end;
+  double second = 0.0;
+  Eigen::Index second_index = end;
+  for (Eigen::Index k = end; k < n; ++k) {
+    if (sign * force_n[k] > second) {
+      second = sign * force_n[k];
+      second_index = k;
+    }
+  }
+  report.second_pulse_ratio = peak > 0.0 ? second / peak : 0.0;
+  report.second_pulse_delay_s =
+      fs > 0.0 ? static_cast<double>(second_index - peak_index) / fs : 0.0;
+  {
+    const Eigen::Index begin = report.trigger_index;
+    const Eigen::Index length = std::clamp<Eigen::Index>(
+        static_cast<Eigen::Index>(std::ceil(options.spectral_window_s * fs)), 8, n - begin);
+    Eigen::VectorXd segment = force_n.segment(begin, length);
+    if (begin > 0) segment.array() -= force_n.head(begin).mean();
+    report.spectral_dip_ratio = force_spectrum_dip_ratio(segment, options.spectral_band_db, 8);
+  }
+
+  // Overload on the raw channels (the ranges are in channel units).
+  report.force_clipped_samples =
+      std::max(samples_at_rail(record.force, record.force_range, options.rail_tolerance),
+               flat_top_run(record.force, options.flat_top_tolerance));
+  report.response_clipped_samples =
+      std::max(samples_at_rail(record.response, record.response_range, options.rail_tolerance),
+               flat_top_run(record.response, options.flat_top_tolerance));
+
+  const double force_tail = tail_rms(force_n, options.tail_fraction);
+  report.force_snr = force_tail > 0.0 ? peak / force_tail : std::numeric_limits<double>::infinity();
+  const double response_peak = response.size() > 0 ? response.cwiseAbs().maxCoeff() : 0.0;
+  report.response_tail_ratio =
+      response_peak > 0.0 ? tail_rms(response, options.tail_fraction) / response_peak : 0.0;
+
+  auto reject = [&report](const char* reason) {
+    report.assessment.accepted = false;
+    report.assessment.reason = reason;
+  };
+  if (report.force_clipped_samples >= options.min_clipped_samples ||
+      report.response_clipped_samples >= options.min_clipped_samples) {
+    reject("overload");
+  } else if (report.second_pulse_ratio > options.double_hit_fraction ||
+             report.spectral_dip_ratio < options.spectral_dip_ratio) {
+    reject("double_hit");
+  } else if ((options.min_peak_force_n > 0.0 && peak < options.min_peak_force_n) ||
+             (median_peak_n > 0.0 && peak < options.min_fraction_of_median * median_peak_n) ||
+             report.force_snr < options.min_force_snr) {
+    reject("weak_hit");
+  } else if (!(response_peak > 0.0)) {
+    reject("no_response");
+  } else if (report.response_tail_ratio > options.max_tail_ratio) {
+    reject("not_decayed");
+  }
+  return report;
+}
+
+}  // namespace redmill

@@ -1,0 +1,29 @@
+#pragma once
+// A real-to-complex FFT of fixed length (FFTW underneath, FFTW_ESTIMATE plans so results do not
+// depend on timing). Unnormalised forward transform: X_k = sum_n x_n exp(-2 pi i k n / N),
+// k = 0 ... N / 2. Not thread-safe per object; plan creation is serialised internally.
+#include <memory>
+
+#include <Eigen/Core>
+
+namespace redmill {
+
+class RealFft {
+ public:
+  explicit RealFft(int n);
+  ~RealFft();
+  RealFft(const RealFft&) = delete;
+  RealFft& operator=(const RealFft&) = delete;
+
+  int size() const { return n_; }
+  int bins() const { return n_ / 2 + 1; }
+  // `input` must have size() samples; `output` is resized to bins().
+  void forward(const Eigen::VectorXd& input, Eigen::VectorXcd& output);
+
+ private:
+  struct Impl;
+  int n_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace redmill

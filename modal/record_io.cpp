@@ -1,0 +1,391 @@
+#include "modal/record_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "modal/uff58.hpp"
+
+namespace redmill {
+namespace {
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string trim(const std::string& text) {
+  std::size_t b = 0;
+  std::size_t e = text.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
+  return text.substr(b, e - b);
+}
+
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream stream(line);
+  while (std::getline(stream, field, ',')) fields.push_back(trim(field));
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// Parses the whole field as a number (no trailing characters).
+bool parse_double(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno != ERANGE;
+}
+
+Expected<std::string> read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path.string() + ": cannot open for reading");
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+// Sample rate from uniform time stamps; `where(k)` names sample k in messages.
+template <class Where>
+Expected<double> sample_rate(const std::vector<double>& time, const std::string& file,
+                             Where where) {
+  const std::size_t n = time.size();
+  if (n < 2) return fail(file + ": " + std::to_string(n) + " samples (need at least 2)");
+  const double step = (time[n - 1] - time[0]) / static_cast<double>(n - 1);
+  if (!(step > 0.0)) {
+    return fail(file + ": time stamps do not increase (first " + number(time[0]) + ", last " +
+                number(time[n - 1]) + " s)");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double expected = time[0] + static_cast<double>(k) * step;
+    if (std::abs(time[k] - expected) > kTimeStampTolerance * step) {
+      return fail(file + ": " + where(k) + ": time stamp " + number(time[k]) +
+                  " s is off the uniform grid (expected " + number(expected) + " s, step " +
+                  number(step) + " s)");
+    }
+  }
+  // Stamps printed or stored in binary carry rounding: a rate within 1e-9 of a whole number of
+  // Hz is taken as that number.
+  const double rate = 1.0 / step;
+  const double whole = std::nearbyint(rate);
+  return std::abs(rate - whole) <= 1e-9 * rate ? whole : rate;
+}
+
+Expected<void> check_force_not_zero(const ImpactRecord& record, const std::string& file) {
+  if (record.force.size() == 0 || record.force.cwiseAbs().maxCoeff() == 0.0) {
+    return fail(file + ": column force_N is zero in every sample");
+  }
+  return {};
+}
+
+ImpactRecord physical_record(const ImpactRecord& record) {
+  ImpactRecord r = record;
+  if (r.force_unit == ChannelUnit::kVolt && r.force_sensitivity_v_per_n > 0.0) {
+    r.force = r.force / r.force_sensitivity_v_per_n;
+  }
+  if (r.response_unit == ChannelUnit::kVolt && r.response_sensitivity_v_per_si > 0.0) {
+    r.response = r.response / r.response_sensitivity_v_per_si;
+  }
+  r.force_unit = ChannelUnit::kPhysical;
+  r.response_unit = ChannelUnit::kPhysical;
+  return r;
+}
+
+void write_le_double(std::string& out, double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  for (int b = 0; b < 8; ++b) out.push_back(static_cast<char>((bits >> (8 * b)) & 0xffu));
+}
+
+double read_le_double(const unsigned char* p) {
+  std::uint64_t bits = 0;
+  for (int b = 7; b >= 0; --b) bits = (bits << 8) | p[b];
+  double value = 0.0;
+  std::memcpy(&value, &bits, sizeof value);
+  return value;
+}
+
+// Value of `key` in the NPY header dictionary ("'descr': '<f8', ..."), raw text.
+std::string npy_header_value(const std::string& header, const std::string& key) {
+  const std::size_t at = header.find("'" + key + "'");
+  if (at == std::string::npos) return {};
+  std::size_t p = header.find(':', at);
+  if (p == std::string::npos) return {};
+  ++p;
+  while (p < header.size() && header[p] == ' ') ++p;
+  if (p >= header.size()) return {};
+  if (header[p] == '(') return header.substr(p, header.find(')', p) - p + 1);
+  if (header[p] == '\'') return header.substr(p + 1, header.find('\'', p + 1) - p - 1);
+  const std::size_t end = header.find_first_of(",}", p);
+  return trim(header.substr(p, end - p));
+}
+
+}  // namespace
+
+Expected<ImpactRecord> read_record_csv(const std::filesystem::path& path,
+                                       ResponseQuantity quantity) {
+  const std::string file = path.string();
+  auto content = read_file(path);
+  if (!content) return tl::unexpected(content.error());
+  std::istringstream in(*content);
+  std::string line;
+  int line_number = 0;
+  static const char* kColumns[3] = {"time_s", "force_N", "response"};
+  if (!std::getline(in, line))
+    return fail(file + ": empty file (expected header time_s,force_N,response)");
+  ++line_number;
+  const auto header = split_commas(trim(line));
+  if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] ||
+      header[2] != kColumns[2]) {
+    return fail(file + ": line 1: header '" + trim(line) +
+                "' must be exactly time_s,force_N,response");
+  }
+  std::vector<double> time;
+  std::vector<double> force;
+  std::vector<double> response;
+  std::vector<int> lines;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string text = trim(line);
+    if (text.empty()) continue;
+    const auto fields = split_commas(text);
+    if (fields.size() != 3) {
+      return fail(file + ": line " + std::to_string(line_number) + ": " +
+                  std::to_string(fields.size()) +
+                  " columns, expected 3 (time_s,force_N,response): channels must have equal "
+                  "lengths");
+    }
+    double values[3];
+    for (int c = 0; c < 3; ++c) {
+      if (!parse_double(fields[static_cast<std::size_t>(c)], values[c])) {
+        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
+                    ": '" + fields[static_cast<std::size_t>(c)] + "' is not a number");
+      }
+      if (!std::isfinite(values[c])) {
+        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
+                    ": value " + fields[static_cast<std::size_t>(c)] + " is not finite");
+      }
+    }
+    time.push_back(values[0]);
+    force.push_back(values[1]);
+    response.push_back(values[2]);
+    lines.push_back(line_number);
+  }
+  auto fs = sample_rate(time, file, [&lines](std::size_t k) {
+    return "line " + std::to_string(lines[k]) + ", column time_s";
+  });
+  if (!fs) return tl::unexpected(fs.error());
+  ImpactRecord record;
+  record.sample_rate_hz = *fs;
+  record.response_quantity = quantity;
+  record.force =
+      Eigen::Map<const Eigen::VectorXd>(force.data(), static_cast<Eigen::Index>(force.size()));
+  record.response = Eigen::Map<const Eigen::VectorXd>(response.data(),
+                                                      static_cast<Eigen::Index>(response.size()));
+  if (auto ok = check_force_not_zero(record, file); !ok) return tl::unexpected(ok.error());
+  return record;
+}
+
+Expected<ImpactRecord> read_record_npy(const std::filesystem::path& path,
+                                       ResponseQuantity quantity) {
+  const std::string file = path.string();
+  auto content = read_file(path);
+  if (!content) return tl::unexpected(content.error());
+  const std::string& bytes = *content;
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
+    return fail(file + ": not an NPY file (no \\x93NUMPY magic at byte 0)");
+  }
+  const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
+  const int major = raw[6];
+  std::size_t header_length = 0;
+  std::size_t header_start = 0;
+  if (major == 1) {
+    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8);
+    header_start = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) return fail(file + ": NPY header truncated");
+    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8) |
+                    (static_cast<std::size_t>(raw[10]) << 16) |
+                    (static_cast<std::size_t>(raw[11]) << 24);
+    header_start = 12;
+  } else {
+    return fail(file + ": NPY version " + std::to_string(major) + " is not supported (1, 2, 3)");
+  }
+  if (header_start + header_length > bytes.size()) return fail(file + ": NPY header truncated");
+  const std::string header = bytes.substr(header_start, header_length);
+  const std::string descr = npy_header_value(header, "descr");
+  if (descr != "<f8" && descr != "=f8" && descr != "f8") {
+    return fail(file + ": NPY header: descr '" + descr + "' must be '<f8' (little-endian float64)");
+  }
+  const std::string order = npy_header_value(header, "fortran_order");
+  if (order != "False" && order != "True") {
+    return fail(file + ": NPY header: fortran_order '" + order + "' must be False or True");
+  }
+  const bool fortran = order == "True";
+  const std::string shape = npy_header_value(header, "shape");
+  long rows = 0;
+  long columns = 0;
+  if (std::sscanf(shape.c_str(), "(%ld, %ld)", &rows, &columns) != 2 || rows != 3 || columns < 2) {
+    return fail(file + ": NPY header: shape " + shape +
+                " must be (3, n): rows time s, force N, response (channels of equal length)");
+  }
+  const std::size_t data_start = header_start + header_length;
+  const std::size_t n = static_cast<std::size_t>(columns);
+  if (bytes.size() - data_start < 3 * n * 8) {
+    return fail(file + ": NPY data truncated: " + std::to_string(bytes.size() - data_start) +
+                " bytes for " + std::to_string(3 * n) + " float64 values");
+  }
+  static const char* kRows[3] = {"row 0 (time_s)", "row 1 (force_N)", "row 2 (response)"};
+  std::vector<double> values[3];
+  for (std::size_t r = 0; r < 3; ++r) {
+    values[r].resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t index = fortran ? k * 3 + r : r * n + k;
+      const double v = read_le_double(raw + data_start + 8 * index);
+      if (!std::isfinite(v)) {
+        return fail(file + ": " + kRows[r] + ", column " + std::to_string(k) + ": value " +
+                    number(v) + " is not finite");
+      }
+      values[r][k] = v;
+    }
+  }
+  auto fs = sample_rate(
+      values[0], file, [](std::size_t k) { return "row 0 (time_s), column " + std::to_string(k); });
+  if (!fs) return tl::unexpected(fs.error());
+  ImpactRecord record;
+  record.sample_rate_hz = *fs;
+  record.response_quantity = quantity;
+  record.force = Eigen::Map<const Eigen::VectorXd>(values[1].data(), columns);
+  record.response = Eigen::Map<const Eigen::VectorXd>(values[2].data(), columns);
+  if (auto ok = check_force_not_zero(record, file); !ok) return tl::unexpected(ok.error());
+  return record;
+}
+
+Expected<std::vector<ImpactRecord>> read_records(const std::filesystem::path& path,
+                                                 ResponseQuantity quantity) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".csv" || extension == ".npy") {
+    auto record =
+        extension == ".csv" ? read_record_csv(path, quantity) : read_record_npy(path, quantity);
+    if (!record) return tl::unexpected(record.error());
+    return std::vector<ImpactRecord>{std::move(*record)};
+  }
+  if (extension == ".uff" || extension == ".unv") {
+    auto functions = read_uff58(path);
+    if (!functions) return tl::unexpected(functions.error());
+    auto records = records_from_uff_functions(*functions, quantity, path.string());
+    if (!records) return tl::unexpected(records.error());
+    for (const auto& r : *records) {
+      if (auto ok = check_force_not_zero(r, path.string()); !ok) return tl::unexpected(ok.error());
+    }
+    return records;
+  }
+  return fail(path.string() + ": unknown extension '" + extension +
+              "' (records are .csv, .npy, .uff or .unv; .h5 campaigns need --posture and "
+              "--direction)");
+}
+
+Expected<void> write_record_csv(const std::filesystem::path& path, const ImpactRecord& record,
+                                const AtomicWriteOptions& options) {
+  const ImpactRecord r = physical_record(record);
+  std::string text = "time_s,force_N,response\n";
+  char buffer[96];
+  for (Eigen::Index k = 0; k < r.force.size(); ++k) {
+    std::snprintf(buffer, sizeof buffer, "%.17g,%.17g,%.17g\n",
+                  static_cast<double>(k) / r.sample_rate_hz, r.force[k], r.response[k]);
+    text += buffer;
+  }
+  return write_text_atomically(path, text, options);
+}
+
+Expected<void> write_record_npy(const std::filesystem::path& path, const ImpactRecord& record,
+                                const AtomicWriteOptions& options) {
+  const ImpactRecord r = physical_record(record);
+  const Eigen::Index n = r.force.size();
+  std::string header =
+      "{'descr': '<f8', 'fortran_order': False, 'shape': (3, " + std::to_string(n) + "), }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string bytes = "\x93NUMPY";
+  bytes.push_back('\x01');
+  bytes.push_back('\x00');
+  bytes.push_back(static_cast<char>(header.size() & 0xffu));
+  bytes.push_back(static_cast<char>((header.size() >> 8) & 0xffu));
+  bytes += header;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    write_le_double(bytes, static_cast<double>(k) / r.sample_rate_hz);
+  }
+  for (double v : r.force) write_le_double(bytes, v);
+  for (double v : r.response) write_le_double(bytes, v);
+  return write_text_atomically(path, bytes, options);
+}
+
+Expected<void> write_frf_csv(const std::filesystem::path& path, const Frf& frf,
+                             const AtomicWriteOptions& options) {
+  std::string text = "f_hz,re,im,coherence\n";
+  char buffer[128];
+  for (Eigen::Index k = 0; k < frf.f_hz.size(); ++k) {
+    const double coherence = frf.coherence.size() == frf.f_hz.size() ? frf.coherence[k] : 1.0;
+    std::snprintf(buffer, sizeof buffer, "%.10g,%.17g,%.17g,%.17g\n", frf.f_hz[k],
+                  frf.values[k].real(), frf.values[k].imag(), coherence);
+    text += buffer;
+  }
+  return write_text_atomically(path, text, options);
+}
+
+Expected<Frf> read_frf_csv(const std::filesystem::path& path, FrfForm form) {
+  const std::string file = path.string();
+  auto content = read_file(path);
+  if (!content) return tl::unexpected(content.error());
+  std::istringstream in(*content);
+  std::string line;
+  static const char* kColumns[4] = {"f_hz", "re", "im", "coherence"};
+  if (!std::getline(in, line) || trim(line) != "f_hz,re,im,coherence") {
+    return fail(file + ": line 1: header must be f_hz,re,im,coherence");
+  }
+  std::vector<double> columns[4];
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    const auto fields = split_commas(trim(line));
+    if (fields.size() != 4) {
+      return fail(file + ": line " + std::to_string(line_number) + ": " +
+                  std::to_string(fields.size()) + " columns, expected 4");
+    }
+    for (int c = 0; c < 4; ++c) {
+      double v = 0.0;
+      if (!parse_double(fields[static_cast<std::size_t>(c)], v) || !std::isfinite(v)) {
+        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
+                    ": '" + fields[static_cast<std::size_t>(c)] + "' is not a finite number");
+      }
+      columns[c].push_back(v);
+    }
+  }
+  Frf frf;
+  frf.form = form;
+  const auto n = static_cast<Eigen::Index>(columns[0].size());
+  frf.f_hz = Eigen::Map<const Eigen::VectorXd>(columns[0].data(), n);
+  frf.values.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    frf.values[k] = {columns[1][static_cast<std::size_t>(k)],
+                     columns[2][static_cast<std::size_t>(k)]};
+  }
+  frf.coherence = Eigen::Map<const Eigen::VectorXd>(columns[3].data(), n);
+  return frf;
+}
+
+}  // namespace redmill
