@@ -1,0 +1,168 @@
+// Semi-discretization core: the matrix-free Arnoldi spectral radius against the dense reference,
+// the exact free-vibration map, the grid, and bad input.
+#include "stability/sdm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "stability/sdm_grid.hpp"
+
+namespace redmill::stability {
+namespace {
+
+// Insperger & Stepan's single-degree-of-freedom milling benchmark (922 Hz, zeta 0.011,
+// m 0.03993 kg, Kt 6e8 N/m^2, Kn 2e8 N/m^2, 2 teeth).
+MillingJob benchmark_job(MillingKind kind, double immersion, double rpm, double depth_m) {
+  MillingJob job;
+  job.tool.teeth = 2;
+  job.tool.diameter_m = 0.02;
+  job.coefficients.kt_n_per_m2 = 6e8;
+  job.coefficients.kr_n_per_m2 = 2e8;
+  job.cut.milling = kind;
+  job.cut.radial_immersion = immersion;
+  job.cut.spindle_rpm = rpm;
+  job.cut.axial_depth_m = depth_m;
+  Mode m;
+  m.natural_frequency_hz = 922.0;
+  m.damping_ratio = 0.011;
+  m.modal_mass_kg = 0.03993;
+  job.modes.x.push_back(m);
+  return *validated(job);
+}
+
+MillingJob two_direction_job() {
+  MillingJob job = benchmark_job(MillingKind::kDown, 0.3, 7000.0, 1.2e-3);
+  job.tool.teeth = 3;
+  Mode second;
+  second.natural_frequency_hz = 1400.0;
+  second.damping_ratio = 0.02;
+  second.stiffness_n_per_m = 4e6;
+  job.modes.x.push_back(second);
+  Mode y;
+  y.natural_frequency_hz = 1100.0;
+  y.damping_ratio = 0.015;
+  y.stiffness_n_per_m = 2e6;
+  job.modes.y.push_back(y);
+  return *validated(job);
+}
+
+TEST(Sdm, ArnoldiMatchesTheDenseReference) {
+  for (SdmOrder order : {SdmOrder::kZeroth, SdmOrder::kFirst}) {
+    for (double depth : {0.3e-3, 1.2e-3, 3e-3}) {
+      MillingJob job = two_direction_job();
+      job.cut.axial_depth_m = depth;
+      SdmOptions options;
+      options.order = order;
+      options.steps = 30;
+      auto krylov = sdm_stability(job, options);
+      options.eigen_solver = SdmEigenSolver::kDense;
+      auto dense = sdm_stability(job, options);
+      ASSERT_TRUE(krylov && dense);
+      EXPECT_NEAR(krylov->spectral_radius, dense->spectral_radius, 1e-9 * dense->spectral_radius)
+          << "depth " << depth;
+      EXPECT_NEAR(std::abs(krylov->critical_multiplier - dense->critical_multiplier), 0.0,
+                  1e-7 * dense->spectral_radius);
+      EXPECT_EQ(krylov->map_dimension, 2 * 3 + 2 * krylov->steps);
+      EXPECT_LT(krylov->krylov_dimension, krylov->map_dimension);
+    }
+  }
+}
+
+TEST(Sdm, FreeVibrationMapIsExact) {
+  // a_p = 0: the multipliers are exp(lambda T), |mu| = exp(-zeta omega T), for any step count.
+  for (int steps : {2, 7, 40}) {
+    MillingJob job = benchmark_job(MillingKind::kUp, 0.05, 9000.0, 0.0);
+    SdmOptions options;
+    options.steps = steps;
+    auto r = sdm_stability(job, options);
+    ASSERT_TRUE(r);
+    const double period = 60.0 / (2 * 9000.0);
+    const double expected = std::exp(-0.011 * 2 * std::numbers::pi * 922.0 * period);
+    EXPECT_NEAR(r->spectral_radius, expected, 1e-12);
+    EXPECT_TRUE(r->stable);
+    const double wd = 2 * std::numbers::pi * 922.0 * std::sqrt(1 - 0.011 * 0.011);
+    EXPECT_NEAR(std::abs(std::arg(r->critical_multiplier)),
+                std::abs(std::remainder(wd * period, 2 * std::numbers::pi)), 1e-9);
+  }
+}
+
+TEST(Sdm, GridHasNodesOnEntryAndExit) {
+  MillingJob job = benchmark_job(MillingKind::kDown, 0.05, 6000.0, 1e-3);
+  StepGrid grid;
+  SdmOptions options;
+  options.steps = 20;
+  build_step_grid(job, options, grid);
+  const double period = tooth_period_s(job);
+  const double omega = 2 * std::numbers::pi * 6000.0 / 60.0;
+  const Engagement arc = engagement(job.cut.milling, job.cut.radial_immersion);
+  ASSERT_EQ(grid.steps(), 20);
+  EXPECT_EQ(grid.cutting_steps(), 19);  // one exact free-flight step
+  auto has_node = [&](double t) {
+    for (double n : grid.node_s) {
+      if (std::abs(n - t) < 1e-12 * period) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has_node(arc.entry_rad / omega));
+  EXPECT_TRUE(has_node(arc.exit_rad / omega));
+  EXPECT_NEAR(grid.node_s.back(), period, 1e-15);
+  // Automatic: cutting steps grow with the highest mode frequency times the cutting time.
+  SdmOptions automatic;
+  automatic.min_cutting_steps = 1;
+  const double cutting = (arc.exit_rad - arc.entry_rad) / omega;
+  EXPECT_EQ(automatic_cutting_steps(job, automatic, cutting),
+            int(std::ceil(automatic.steps_per_mode_period * 922.0 * cutting)));
+}
+
+TEST(Sdm, BadInputNamesTheKey) {
+  MillingJob job = benchmark_job(MillingKind::kDown, 0.05, 6000.0, 1e-3);
+  auto message = [](const MillingJob& j, const SdmOptions& o = {}) {
+    auto r = sdm_stability(j, o);
+    return r ? std::string("accepted") : r.error().message;
+  };
+  MillingJob bad = job;
+  bad.modes.x[0].stiffness_n_per_m = -1.0;
+  bad.modes.x[0].modal_mass_kg = 0.0;
+  EXPECT_NE(message(bad).find("modes.x[0].stiffness_n_per_m = -1"), std::string::npos);
+  bad = job;
+  bad.modes.x[0].damping_ratio = 0.0;
+  EXPECT_NE(message(bad).find("modes.x[0].zeta = 0"), std::string::npos);
+  bad = job;
+  bad.tool.teeth = 0;
+  EXPECT_NE(message(bad).find("tool.teeth = 0"), std::string::npos);
+  bad = job;
+  bad.cut.radial_immersion = 1.2;
+  EXPECT_NE(message(bad).find("cut.radial_immersion = 1.2"), std::string::npos);
+  bad.cut.radial_immersion = 0.0;
+  EXPECT_NE(message(bad).find("cut.radial_immersion = 0"), std::string::npos);
+  SdmOptions one_step;
+  one_step.steps = 1;
+  EXPECT_NE(message(job, one_step).find("sdm.steps = 1"), std::string::npos);
+  bad = job;
+  bad.modes.x.clear();
+  EXPECT_NE(message(bad).find("modes"), std::string::npos);
+}
+
+TEST(Sdm, ReportsTheMethod) {
+  SdmResult r;
+  r.order = SdmOrder::kZeroth;
+  EXPECT_EQ(r.method(), "sdm-zeroth-order");
+  r.order = SdmOrder::kFirst;
+  r.eigen_solver = SdmEigenSolver::kDense;
+  EXPECT_EQ(r.method(), "sdm-first-order-dense");
+}
+
+TEST(Sdm, WorkspaceReuseGivesTheSameAnswer) {
+  MillingJob a = two_direction_job();
+  MillingJob b = benchmark_job(MillingKind::kUp, 0.5, 12000.0, 0.8e-3);
+  SdmWorkspace workspace;
+  const double ra = sdm_stability(a, {}, workspace)->spectral_radius;
+  const double rb = sdm_stability(b, {}, workspace)->spectral_radius;
+  EXPECT_DOUBLE_EQ(sdm_stability(a, {}, workspace)->spectral_radius, ra);
+  EXPECT_DOUBLE_EQ(sdm_stability(b)->spectral_radius, rb);
+}
+
+}  // namespace
+}  // namespace redmill::stability
