@@ -80,7 +80,9 @@ void profile_wall(const MillingJob& job, const SteadyState& steady, Wall wall,
     lo = q == 0 ? shift : std::min(lo, shift);
     hi = q == 0 ? shift : std::max(hi, shift);
   }
-  const double reach = (runout ? n : 1) * fz + (hi - lo) + fz;
+  // A pass can own the envelope at most (N or 1) f_z / 2 away from its mark (plus the spread);
+  // a full (N or 1) f_z is searched.
+  const double reach = (runout ? n : 1) * fz + (hi - lo) + 0.25 * fz;
   const int extra = static_cast<int>(std::ceil(reach / fz)) + 1;
   const int feeds = options.revolutions * n;
   ws.passes.clear();
@@ -126,6 +128,7 @@ void profile_wall(const MillingJob& job, const SteadyState& steady, Wall wall,
   }
 
   out.machined = true;
+  out.x_origin_m = x0;
   out.x_m.clear();
   out.height_m.clear();
   out.cusps_refined = 0;

@@ -42,7 +42,7 @@ Eigen::Vector2d tooth_position(const MillingJob& job, const SteadyState& steady,
 
 struct SurfaceOptions {
   int revolutions = 2;       // evaluation length = revolutions N f_z, >= 1
-  int points_per_feed = 64;  // grid points per f_z, >= 4
+  int points_per_feed = 32;  // grid points per f_z, >= 4 (cusps are located exactly anyway)
 };
 
 Expected<void> check(const SurfaceOptions& options);
@@ -52,6 +52,7 @@ struct WallProfile {
   std::vector<double> x_m;       // feed position, increasing, from the starting feed mark
   std::vector<double> height_m;  // z(x) above the nominal wall, + = material left (under-cut)
   int cusps_refined = 0;         // pass-to-pass intersections inserted
+  double x_origin_m = 0.0;       // absolute feed position (tooth-path frame) of x_m = 0
   // Surface location error: the mean height over the profile (m); NaN when not machined.
   double location_error_m = std::numeric_limits<double>::quiet_NaN();
 };
