@@ -218,6 +218,8 @@ namespace {
 // The arm (theta1..3) of the four arm branches, or the reason none exists.
 struct ArmBranch {
   double t1 = 0.0, t2 = 0.0, t3 = 0.0;
+  double shoulder = 0.0;  // |distance of the wrist centre from axis 1|
+  double elbow = 0.0;     // distance from the stretched / folded arm
   bool valid = false;
 };
 
@@ -251,12 +253,18 @@ ArmSolve solve_arm(const OpwParameters& p, const Eigen::Vector3d& c) {
     }
     d = std::clamp(d, -1.0, 1.0);
     const double phi0 = std::acos(d);
-    for (int elbow = 0; elbow < 2; ++elbow) {
-      const double phi = elbow == 0 ? phi0 : -phi0;
-      ArmBranch& b = out.arm[static_cast<std::size_t>(shoulder * 2 + elbow)];
+    const double reach = std::sqrt(s2);
+    const double elbow = elbow_distance(p, reach);
+    const double sin_phi0 = std::sqrt(std::max(0.0, 1.0 - d * d));
+    const double along = std::atan2(u, v);
+    for (int elbow_branch = 0; elbow_branch < 2; ++elbow_branch) {
+      const double sign = elbow_branch == 0 ? 1.0 : -1.0;
+      ArmBranch& b = out.arm[static_cast<std::size_t>(shoulder * 2 + elbow_branch)];
       b.t1 = t1;
-      b.t2 = std::atan2(u, v) - std::atan2(k * std::sin(phi), p.c2 + k * std::cos(phi));
-      b.t3 = phi - psi3;
+      b.t2 = along - std::atan2(k * sign * sin_phi0, p.c2 + k * d);
+      b.t3 = sign * phi0 - psi3;
+      b.shoulder = rho;
+      b.elbow = elbow;
       b.valid = true;
     }
   }
@@ -271,43 +279,52 @@ ArmSolve solve_arm(const OpwParameters& p, const Eigen::Vector3d& c) {
   return out;
 }
 
-// theta4..6 for both wrist flips, given the arm and the flange orientation.
-void solve_wrist(const ArmBranch& arm, const Eigen::Matrix3d& r, std::array<double, 3>& w0,
-                 std::array<double, 3>& w1) {
-  const Eigen::Matrix3d r0c = rz(arm.t1) * ry(arm.t2 + arm.t3);
-  const Eigen::Matrix3d m = r0c.transpose() * r;
-  const double s5 = std::hypot(m(0, 2), m(1, 2));
-  const double t5 = std::atan2(s5, m(2, 2));
-  const double t4 = s5 > 1e-12 ? std::atan2(m(1, 2), m(0, 2)) : 0.0;
-  const auto theta6 = [&](double a4, double a5) {
-    const Eigen::Matrix3d n = (rz(a4) * ry(a5)).transpose() * m;
-    return std::atan2(n(1, 0), n(0, 0));
-  };
-  w0 = {t4, t5, theta6(t4, t5)};
-  const double t4f = t4 + kPi;
-  w1 = {t4f, -t5, theta6(t4f, -t5)};
+// theta4..6 of the first wrist flip (theta5 >= 0); the other is (t4 + pi, -t5, t6 + pi).
+void solve_wrist(const ArmBranch& arm, const Eigen::Matrix3d& r, double& t4, double& t5,
+                 double& t6) {
+  const double c1 = std::cos(arm.t1), s1 = std::sin(arm.t1);
+  const double c23 = std::cos(arm.t2 + arm.t3), s23 = std::sin(arm.t2 + arm.t3);
+  // R_0c = Rz(t1) Ry(t23) = [c1 c23, -s1, c1 s23; s1 c23, c1, s1 s23; -s23, 0, c23].
+  Eigen::Matrix3d r0c;
+  r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
+  const Eigen::Matrix3d m = r0c.transpose() * r;  // = Rz(t4) Ry(t5) Rz(t6)
+  const double sin5 = std::hypot(m(0, 2), m(1, 2));
+  t5 = std::atan2(sin5, m(2, 2));
+  t4 = sin5 > 1e-12 ? std::atan2(m(1, 2), m(0, 2)) : 0.0;
+  // t6 from N = (Rz(t4) Ry(t5))^T M = Rz(t6), consistent with t4, t5 even near t5 = 0.
+  const double c4 = std::cos(t4), s4 = std::sin(t4), c5 = std::cos(t5), s5 = std::sin(t5);
+  const double n10 = -s4 * m(0, 0) + c4 * m(1, 0);
+  const double n00 = c5 * (c4 * m(0, 0) + s4 * m(1, 0)) - s5 * m(2, 0);
+  t6 = std::atan2(n10, n00);
 }
 
-}  // namespace
-
-namespace {
+struct Branch {
+  JointVector q;
+  double wrist = 0.0, shoulder = 0.0, elbow = 0.0;
+  bool valid = false;
+};
 
 std::string compute_branches(const OpwParameters& p, const Eigen::Isometry3d& flange,
-                             std::array<JointVector, 8>& q, std::array<bool, 8>& valid) {
+                             std::array<Branch, 8>& out) {
   const Eigen::Matrix3d r = flange.linear();
   const Eigen::Vector3d c = flange.translation() - p.c4 * r.col(2);
   const ArmSolve arm = solve_arm(p, c);
   for (std::size_t a = 0; a < 4; ++a) {
     const ArmBranch& b = arm.arm[a];
-    valid[2 * a] = valid[2 * a + 1] = b.valid;
+    out[2 * a].valid = out[2 * a + 1].valid = b.valid;
     if (!b.valid) continue;
-    std::array<double, 3> w0, w1;
-    solve_wrist(b, r, w0, w1);
+    double t4, t5, t6;
+    solve_wrist(b, r, t4, t5, t6);
     for (int flip = 0; flip < 2; ++flip) {
-      const auto& w = flip == 0 ? w0 : w1;
-      JointVector& out = q[2 * a + static_cast<std::size_t>(flip)];
-      const std::array<double, 6> theta{b.t1, b.t2, b.t3, w[0], w[1], w[2]};
-      for (int i = 0; i < 6; ++i) out[i] = q_from_theta(p, i, theta[static_cast<std::size_t>(i)]);
+      Branch& br = out[2 * a + static_cast<std::size_t>(flip)];
+      const std::array<double, 6> theta{
+          b.t1, b.t2, b.t3, flip ? t4 + kPi : t4, flip ? -t5 : t5, flip ? t6 + kPi : t6};
+      for (int i = 0; i < 6; ++i) {
+        br.q[i] = q_from_theta(p, i, theta[static_cast<std::size_t>(i)]);
+      }
+      br.wrist = wrist_distance(t5);
+      br.shoulder = b.shoulder;
+      br.elbow = b.elbow;
     }
   }
   return arm.reason;
@@ -317,7 +334,12 @@ std::string compute_branches(const OpwParameters& p, const Eigen::Isometry3d& fl
 
 void inverse_kinematics_branches(const Robot& robot, const Eigen::Isometry3d& flange,
                                  std::array<JointVector, 8>& q, std::array<bool, 8>& valid) {
-  compute_branches(robot.opw, flange, q, valid);
+  std::array<Branch, 8> branches;
+  compute_branches(robot.opw, flange, branches);
+  for (std::size_t i = 0; i < 8; ++i) {
+    q[i] = branches[i].q;
+    valid[i] = branches[i].valid;
+  }
 }
 
 IkResult inverse_kinematics(const Robot& robot, const Eigen::Isometry3d& tcp_pose,
@@ -328,53 +350,63 @@ IkResult inverse_kinematics(const Robot& robot, const Eigen::Isometry3d& tcp_pos
     return result;
   }
   const Eigen::Isometry3d flange = tcp_pose * robot.tool.inverse();
-  std::array<JointVector, 8> q;
-  std::array<bool, 8> valid;
-  const std::string reason = compute_branches(robot.opw, flange, q, valid);
+  std::array<Branch, 8> branches;
+  std::string reason = compute_branches(robot.opw, flange, branches);
   if (!reason.empty()) {
-    result.reason = reason;
+    result.reason = std::move(reason);
     return result;
   }
-
+  result.solutions.reserve(16);
   constexpr double kTol = 1e-9;
   for (int branch = 0; branch < 8; ++branch) {
-    if (!valid[static_cast<std::size_t>(branch)]) continue;
-    const JointVector& base = q[static_cast<std::size_t>(branch)];
-    // Candidate representatives of every joint.
-    std::array<std::vector<double>, 6> choices;
+    const Branch& br = branches[static_cast<std::size_t>(branch)];
+    if (!br.valid) continue;
+    // Candidate representatives of every joint: q + 2 pi n inside the limits.
+    std::array<std::array<double, 8>, 6> choices;
+    std::array<int, 6> count{};
+    bool inside = true;
     for (int i = 0; i < 6; ++i) {
-      std::vector<double>& c_i = choices[static_cast<std::size_t>(i)];
-      for (int turn = -3; turn <= 3; ++turn) {
-        const double v = base[i] + turn * kTwoPi;
-        if (v >= robot.lower[i] - kTol && v <= robot.upper[i] + kTol) c_i.push_back(v);
+      auto& c_i = choices[static_cast<std::size_t>(i)];
+      int& n = count[static_cast<std::size_t>(i)];
+      const double lo = robot.lower[i] - kTol, hi = robot.upper[i] + kTol;
+      const double w = br.q[i];
+      if (w >= lo && w <= hi) c_i[static_cast<std::size_t>(n++)] = w;
+      if (options.turn_variants || n == 0) {
+        for (int turn = 1; turn <= 3; ++turn) {
+          for (const double v : {w + turn * kTwoPi, w - turn * kTwoPi}) {
+            if (v >= lo && v <= hi && n < 8) c_i[static_cast<std::size_t>(n++)] = v;
+          }
+          if (!options.turn_variants && n > 0) break;
+        }
       }
-      if (c_i.empty()) {
-        c_i.push_back(base[i]);
-      } else if (!options.turn_variants && c_i.size() > 1) {
-        // Keep the one closest to the wrapped value.
-        const auto best = std::min_element(c_i.begin(), c_i.end(), [&](double x, double y) {
-          return std::abs(x - base[i]) < std::abs(y - base[i]);
-        });
-        c_i = {*best};
+      if (n == 0) {
+        c_i[0] = w;
+        n = 1;
+        inside = false;
       }
     }
+    if (!inside && !options.keep_out_of_limits) continue;
     IkSolution first;
     first.branch = branch;
-    first.q = base;
-    first.measures = singularity_measures(robot, base, options.jacobian_measures);
+    first.in_limits = inside;
+    first.measures.wrist_rad = br.wrist;
+    first.measures.shoulder_m = br.shoulder;
+    first.measures.elbow_m = br.elbow;
     first.singular = is_singular(first.measures, options.thresholds);
-    std::array<std::size_t, 6> index{0, 0, 0, 0, 0, 0};
+    if (options.jacobian_measures) {
+      first.measures = singularity_measures(robot, br.q, true);
+    }
+    std::array<int, 6> index{};
     while (true) {
-      IkSolution s = first;
+      IkSolution& s = result.solutions.emplace_back(first);
       for (int i = 0; i < 6; ++i) {
-        s.q[i] = choices[static_cast<std::size_t>(i)][index[static_cast<std::size_t>(i)]];
+        s.q[i] = choices[static_cast<std::size_t>(i)]
+                        [static_cast<std::size_t>(index[static_cast<std::size_t>(i)])];
       }
-      s.in_limits = within_limits(robot, s.q, kTol);
-      if (s.in_limits || options.keep_out_of_limits) result.solutions.push_back(s);
       int i = 0;
       for (; i < 6; ++i) {
         auto& ix = index[static_cast<std::size_t>(i)];
-        if (++ix < choices[static_cast<std::size_t>(i)].size()) break;
+        if (++ix < count[static_cast<std::size_t>(i)]) break;
         ix = 0;
       }
       if (i == 6) break;

@@ -90,8 +90,10 @@ struct IkOptions {
   // a separate solution. Without it, each branch comes once with q wrapped to (-pi, pi] (or,
   // when that lies out of limits, to the one in-limit representative, if any).
   bool turn_variants = true;
-  // Compute manipulability and condition number (an SVD per solution; the rest is O(1)).
-  bool jacobian_measures = true;
+  // Also compute manipulability and condition number (a 6x6 Jacobian, LU and eigen-solve per
+  // branch, ~4x the cost of the IK itself). The wrist, shoulder and elbow measures, which
+  // decide `singular`, are always computed (O(1) by-products of the closed form).
+  bool jacobian_measures = false;
   // Keep solutions outside the limits (flagged in_limits = false).
   bool keep_out_of_limits = true;
   SingularityThresholds thresholds;

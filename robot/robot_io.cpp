@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include <console_bridge/console.h>
 #include <toml++/toml.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -435,7 +436,12 @@ Expected<Robot> read_robot_toml(const std::string& path) {
 
 Expected<Robot> parse_robot_urdf(const std::string& xml, const std::string& source,
                                  const std::string& tip_link) {
+  // urdfdom reports parse problems through console_bridge; a library does not print, so silence
+  // it for the call (the error comes back as a value).
+  const console_bridge::LogLevel level = console_bridge::getLogLevel();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  console_bridge::setLogLevel(level);
   if (!model) return fail(source + ": not a valid URDF (urdfdom could not parse it)");
   urdf::LinkConstSharedPtr tip;
   if (!tip_link.empty()) {

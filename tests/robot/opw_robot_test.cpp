@@ -138,6 +138,11 @@ TEST(OpwInverseKinematics, ReturnsOriginalJointsAndEveryBranchRoundTrips) {
           worst_pose = std::max(worst_pose, e);
           EXPECT_LT(e, 1e-9) << name << " branch " << s.branch << " seed " << seed;
           EXPECT_EQ(s.in_limits, within_limits(robot, s.q));
+          // The O(1) measures of the closed form equal those computed from the joints.
+          const SingularityMeasures m = singularity_measures(robot, s.q, false);
+          EXPECT_NEAR(s.measures.wrist_rad, m.wrist_rad, 1e-9);
+          EXPECT_NEAR(s.measures.shoulder_m, m.shoulder_m, 1e-9);
+          EXPECT_NEAR(s.measures.elbow_m, m.elbow_m, 1e-9);
         }
         worst_joint = std::max(worst_joint, best);
         EXPECT_LT(best, 1e-9) << name << " seed " << seed << " sample " << n
@@ -191,7 +196,9 @@ TEST(OpwInverseKinematics, WristSingularPoseIsFlagged) {
     const Robot robot = load_bundled(name);
     // theta5 = 0: q5 = offset-free zero for every bundled robot.
     const JointVector q = (JointVector() << 0.2, 0.1, 0.3, 0.5, 0.0, -0.3).finished();
-    const IkResult ik = inverse_kinematics(robot, forward_kinematics(robot, q));
+    IkOptions options;
+    options.jacobian_measures = true;
+    const IkResult ik = inverse_kinematics(robot, forward_kinematics(robot, q), options);
     ASSERT_TRUE(ik.feasible()) << name;
     // Singularity belongs to a branch: the branches with the original arm (q1..q3) have
     // theta5 = 0 (both wrist flips coincide); the other arm branches need another theta5.
