@@ -1,0 +1,464 @@
+#include "robot/planner/gamma_planner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "robot/cl_path.hpp"
+#include "robot/planner/layered_path.hpp"
+
+namespace redmill::planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double deg(double rad) { return rad * 180.0 / kPi; }
+
+std::string format_deg(double rad) {
+  std::ostringstream out;
+  out << std::round(deg(rad) * 1000.0) / 1000.0;
+  return out.str();
+}
+
+// Largest absolute joint difference.
+double joint_jump(const robot::JointVector& a, const robot::JointVector& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+struct Selection {
+  Constraint reason = Constraint::kOk;
+  const robot::IkSolution* solution = nullptr;
+};
+
+// The in-limit, non-singular solution nearest (max-abs joint distance) to `reference`.
+Selection select_solution(const robot::IkResult& ik, const robot::JointVector& reference) {
+  Selection selection;
+  if (ik.solutions.empty()) {
+    selection.reason = Constraint::kUnreachable;
+    return selection;
+  }
+  bool any_in_limits = false;
+  double best = kInf;
+  for (const auto& solution : ik.solutions) {
+    if (!solution.in_limits) continue;
+    any_in_limits = true;
+    if (solution.singular) continue;
+    const double distance = joint_jump(solution.q, reference);
+    if (distance < best) {
+      best = distance;
+      selection.solution = &solution;
+    }
+  }
+  if (selection.solution == nullptr) {
+    selection.reason = any_in_limits ? Constraint::kSingular : Constraint::kJointLimits;
+  }
+  return selection;
+}
+
+Expected<void> check_inputs(const PlannerInputs& inputs, const GammaSearchOptions& options) {
+  if (inputs.robot == nullptr) return fail("robot: no robot given");
+  if (inputs.path.empty()) return fail("path: no CL point");
+  for (std::size_t i = 0; i < inputs.path.size(); ++i) {
+    const auto& point = inputs.path[i];
+    if (!point.position_m.allFinite() || !point.axis.allFinite() || point.axis.norm() < 1e-12) {
+      return fail("path: point " + std::to_string(point.id) +
+                  ": position and tool axis must be finite, the axis non-zero");
+    }
+  }
+  if (options.dynamics) {
+    if (!inputs.modes) return fail("map: no modal map (needed unless the dynamics are ignored)");
+    if (!inputs.response) return fail("response: no response evaluator");
+  }
+  return {};
+}
+
+// Kinematics of every (point, gamma): branch tracking along gamma and along the path.
+void sweep_kinematics(const PlannerInputs& inputs, const GammaSearchOptions& options,
+                      GammaPlan& plan) {
+  const auto& robot = *inputs.robot;
+  const int n_gamma = static_cast<int>(plan.gammas_rad.size());
+  int g0 = 0;
+  for (int g = 1; g < n_gamma; ++g) {
+    if (std::abs(plan.gammas_rad[g]) < std::abs(plan.gammas_rad[g0])) g0 = g;
+  }
+  std::vector<int> order{g0};
+  for (int g = g0 + 1; g < n_gamma; ++g) order.push_back(g);
+  for (int g = g0 - 1; g >= 0; --g) order.push_back(g);
+
+  robot::IkOptions ik_options;
+  ik_options.jacobian_measures = false;
+  ik_options.thresholds = options.singularity;
+
+  for (std::size_t p = 0; p < inputs.path.size(); ++p) {
+    auto& row = plan.candidates[p];
+    for (int g : order) {
+      auto& candidate = row[g];
+      // Reference: the previous point at this gamma, else this point's neighbour towards g0,
+      // else the previous point's nearest solved gamma, else the configured start.
+      const robot::JointVector* reference = nullptr;
+      if (p > 0 && plan.candidates[p - 1][g].has_q) reference = &plan.candidates[p - 1][g].q;
+      if (reference == nullptr && g != g0) {
+        const int neighbour = g > g0 ? g - 1 : g + 1;
+        if (row[neighbour].has_q) reference = &row[neighbour].q;
+      }
+      if (reference == nullptr && p > 0) {
+        for (int d = 1; d < n_gamma && reference == nullptr; ++d) {
+          for (int s : {g - d, g + d}) {
+            if (s >= 0 && s < n_gamma && plan.candidates[p - 1][s].has_q) {
+              reference = &plan.candidates[p - 1][s].q;
+              break;
+            }
+          }
+        }
+      }
+      if (reference == nullptr) reference = &options.reference_q;
+
+      const Eigen::Isometry3d target =
+          robot.workpiece * tool_frame(inputs.path[p], candidate.gamma_rad);
+      const robot::IkResult ik = robot::inverse_kinematics(robot, target, ik_options);
+      const Selection selection = select_solution(ik, *reference);
+      candidate.reason = selection.reason;
+      if (selection.reason == Constraint::kUnreachable) candidate.detail = ik.reason;
+      if (selection.solution != nullptr) {
+        candidate.has_q = true;
+        candidate.q = selection.solution->q;
+        candidate.branch = selection.solution->branch;
+      }
+    }
+  }
+}
+
+// Dynamics of one kinematically feasible node.
+void evaluate_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options,
+                       stability::SdmWorkspace& workspace, const ResponseEvaluator& response,
+                       GammaCandidate& candidate) {
+  auto modes = inputs.modes(candidate.q);
+  if (!modes) {
+    candidate.reason = Constraint::kModel;
+    candidate.detail = modes.error().message;
+    return;
+  }
+  if (!modes->x.empty()) {
+    candidate.stiffness_n_per_m[0] = modes->x.front().stiffness_n_per_m;
+    candidate.frequency_hz[0] = modes->x.front().natural_frequency_hz;
+  }
+  if (!modes->y.empty()) {
+    candidate.stiffness_n_per_m[1] = modes->y.front().stiffness_n_per_m;
+    candidate.frequency_hz[1] = modes->y.front().natural_frequency_hz;
+  }
+  stability::MillingJob job = inputs.job;
+  job.modes = std::move(*modes);
+  auto sdm = stability::sdm_stability(job, options.sdm, workspace);
+  if (!sdm) {
+    candidate.reason = Constraint::kModel;
+    candidate.detail = sdm.error().message;
+    return;
+  }
+  candidate.spectral_radius = sdm->spectral_radius;
+  candidate.stable = sdm->spectral_radius < 1.0;
+  if (!candidate.stable) {
+    candidate.reason = Constraint::kUnstable;
+    return;
+  }
+  auto metrics = response(job);
+  if (!metrics) {
+    candidate.reason = Constraint::kResponse;
+    candidate.detail = metrics.error().message;
+    return;
+  }
+  candidate.response = *metrics;
+  candidate.has_response = true;
+  candidate.objective = objective_value(options.objective, *metrics);
+  if (!std::isfinite(candidate.objective)) {
+    candidate.reason = Constraint::kResponse;
+    candidate.detail = "objective is not finite";
+  }
+}
+
+bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options, GammaPlan& plan,
+                    const ProgressCallback& progress) {
+  std::vector<GammaCandidate*> work;
+  for (auto& row : plan.candidates) {
+    for (auto& candidate : row) {
+      if (candidate.has_q) work.push_back(&candidate);
+    }
+  }
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(work.size())));
+  plan.threads = threads;
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> stop{false};
+  std::mutex progress_mutex;
+  auto worker = [&](int thread) {
+    stability::SdmWorkspace workspace;
+    const ResponseEvaluator response = inputs.response();
+    for (;;) {
+      if (stop.load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= work.size()) return;
+      evaluate_dynamics(inputs, options, workspace, response, *work[i]);
+      const std::size_t finished = done.fetch_add(1) + 1;
+      if (thread == 0 || finished == work.size()) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!report(progress, {"gamma sweep", finished, work.size()})) stop.store(true);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& thread : pool) thread.join();
+  return !stop.load();
+}
+
+int per_point_best(const std::vector<GammaCandidate>& row) {
+  int best = -1;
+  for (int g = 0; g < static_cast<int>(row.size()); ++g) {
+    if (!row[g].feasible()) continue;
+    if (best < 0 || row[g].objective < row[best].objective ||
+        (row[g].objective == row[best].objective &&
+         std::abs(row[g].gamma_rad) < std::abs(row[best].gamma_rad))) {
+      best = g;
+    }
+  }
+  return best;
+}
+
+std::string describe_removed(const ClPoint& point, const std::vector<GammaCandidate>& row) {
+  std::ostringstream out;
+  out << "point " << point.id << ": no feasible gamma:";
+  for (std::size_t g = 0; g < row.size(); ++g) {
+    out << (g == 0 ? " " : ", ") << format_deg(row[g].gamma_rad) << " deg "
+        << to_string(row[g].reason);
+    if (row[g].reason == Constraint::kUnstable) {
+      out << " (spectral radius " << row[g].spectral_radius << ")";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace
+
+Eigen::Isometry3d tool_frame(const ClPoint& point, double gamma_rad) {
+  robot::ClPoint cl;
+  cl.position = point.position_m;
+  cl.axis = point.axis.normalized();
+  return robot::tool_frame(cl, gamma_rad);
+}
+
+const char* to_string(Objective objective) {
+  switch (objective) {
+    case Objective::kDri:
+      return "dri";
+    case Objective::kRa:
+      return "ra";
+    case Objective::kSle:
+      return "sle";
+  }
+  return "?";
+}
+
+Expected<Objective> parse_objective(const std::string& text) {
+  if (text == "dri") return Objective::kDri;
+  if (text == "ra") return Objective::kRa;
+  if (text == "sle") return Objective::kSle;
+  return fail("gamma.objective = \"" + text + "\": must be \"dri\", \"ra\" or \"sle\"");
+}
+
+const char* to_string(Constraint constraint) {
+  switch (constraint) {
+    case Constraint::kOk:
+      return "ok";
+    case Constraint::kUnreachable:
+      return "unreachable";
+    case Constraint::kJointLimits:
+      return "joint_limits";
+    case Constraint::kSingular:
+      return "singular";
+    case Constraint::kModel:
+      return "model";
+    case Constraint::kUnstable:
+      return "unstable";
+    case Constraint::kResponse:
+      return "response";
+  }
+  return "?";
+}
+
+double objective_value(Objective objective, const ResponseMetrics& response) {
+  switch (objective) {
+    case Objective::kDri:
+      return response.dri_um;
+    case Objective::kRa:
+      return response.ra_um;
+    case Objective::kSle: {
+      // The larger error of the walls the cut leaves (NaN = that wall is not machined).
+      double worst = -kInf;
+      for (double sle : {response.sle_up_um, response.sle_down_um}) {
+        if (std::isfinite(sle)) worst = std::max(worst, std::abs(sle));
+      }
+      return worst == -kInf ? kInf : worst;
+    }
+  }
+  return kInf;
+}
+
+Expected<void> GammaSearchOptions::check() const {
+  auto bad = [](const std::string& key, double value, const std::string& rule) {
+    std::ostringstream out;
+    out << key << " = " << value << ": " << rule;
+    return fail(out.str());
+  };
+  if (!std::isfinite(gamma_min_rad) || !std::isfinite(gamma_max_rad)) {
+    return fail("gamma.min_deg / gamma.max_deg: must be finite");
+  }
+  if (gamma_max_rad < gamma_min_rad) {
+    return bad("gamma.max_deg", deg(gamma_max_rad),
+               "must be >= gamma.min_deg = " + format_deg(gamma_min_rad));
+  }
+  if (!(gamma_step_rad > 0.0) || !std::isfinite(gamma_step_rad)) {
+    return bad("gamma.step_deg", deg(gamma_step_rad), "must be > 0");
+  }
+  if ((gamma_max_rad - gamma_min_rad) / gamma_step_rad > 100000.0) {
+    return bad("gamma.step_deg", deg(gamma_step_rad), "gives more than 100000 gamma values");
+  }
+  if (!(joint_jump_weight_per_rad >= 0.0) || !std::isfinite(joint_jump_weight_per_rad)) {
+    return bad("gamma.joint_jump_weight_per_deg", joint_jump_weight_per_rad * kPi / 180.0,
+               "must be finite and >= 0");
+  }
+  if (!(max_joint_jump_rad > 0.0)) {
+    return bad("gamma.max_joint_jump_deg", deg(max_joint_jump_rad), "must be > 0");
+  }
+  if (threads < 0) return bad("gamma.threads", threads, "must be >= 0 (0 = all cores)");
+  if (!reference_q.allFinite()) return fail("reference_q: must be finite");
+  return stability::check(sdm);
+}
+
+std::vector<double> GammaSearchOptions::gamma_grid() const {
+  std::vector<double> grid;
+  const double tolerance = gamma_step_rad * 1e-3;
+  for (int i = 0;; ++i) {
+    double gamma = gamma_min_rad + i * gamma_step_rad;
+    if (gamma > gamma_max_rad + tolerance) break;
+    if (std::abs(gamma) < tolerance) gamma = 0.0;  // exactly 0 when the grid passes it
+    grid.push_back(gamma);
+  }
+  return grid;
+}
+
+std::string GammaPlan::brief_report() const {
+  std::ostringstream out;
+  out << (success ? "gamma plan: " : "gamma plan FAILED: ") << points.size() << " points x "
+      << gammas_rad.size() << " gamma values, " << threads << " threads, " << seconds << " s";
+  if (!message.empty()) out << "; " << message;
+  return out.str();
+}
+
+Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOptions& options,
+                               const ProgressCallback& progress) {
+  if (auto ok = options.check(); !ok) return tl::unexpected(ok.error());
+  if (auto ok = check_inputs(inputs, options); !ok) return tl::unexpected(ok.error());
+  const auto start = std::chrono::steady_clock::now();
+
+  GammaPlan plan;
+  plan.gammas_rad = options.gamma_grid();
+  const int n_points = static_cast<int>(inputs.path.size());
+  const int n_gamma = static_cast<int>(plan.gammas_rad.size());
+  plan.candidates.assign(n_points, std::vector<GammaCandidate>(n_gamma));
+  for (int p = 0; p < n_points; ++p) {
+    for (int g = 0; g < n_gamma; ++g) {
+      plan.candidates[p][g].point = p;
+      plan.candidates[p][g].gamma_rad = plan.gammas_rad[g];
+    }
+  }
+  sweep_kinematics(inputs, options, plan);
+  if (options.dynamics) {
+    if (!sweep_dynamics(inputs, options, plan, progress)) {
+      plan.cancelled = true;
+      plan.message = "cancelled";
+      return plan;
+    }
+  } else {
+    plan.threads = 1;
+    for (auto& row : plan.candidates) {
+      for (auto& candidate : row) {
+        if (candidate.feasible()) candidate.objective = 0.0;
+      }
+    }
+  }
+
+  plan.points.resize(n_points);
+  std::vector<std::string> failures;
+  for (int p = 0; p < n_points; ++p) {
+    auto& point = plan.points[p];
+    point.point = p;
+    const auto& row = plan.candidates[p];
+    for (int g = 0; g < n_gamma; ++g) {
+      point.removed[static_cast<int>(row[g].reason)] += row[g].feasible() ? 0 : 1;
+      if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
+    }
+    point.per_point_best = per_point_best(row);
+    if (point.per_point_best < 0) failures.push_back(describe_removed(inputs.path[p], row));
+  }
+  if (!failures.empty()) {
+    std::ostringstream out;
+    for (std::size_t i = 0; i < failures.size(); ++i) out << (i ? "; " : "") << failures[i];
+    plan.message = out.str();
+    plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return plan;
+  }
+
+  if (!options.smooth) {
+    for (auto& point : plan.points) {
+      point.chosen = point.per_point_best;
+      plan.total_cost += plan.candidates[point.point][point.chosen].objective;
+    }
+  } else {
+    std::vector<std::vector<double>> cost(n_points, std::vector<double>(n_gamma, kInf));
+    for (int p = 0; p < n_points; ++p) {
+      for (int g = 0; g < n_gamma; ++g) {
+        if (plan.candidates[p][g].feasible()) cost[p][g] = plan.candidates[p][g].objective;
+      }
+    }
+    const auto edge = [&](int layer, int from, int to) {
+      const double jump =
+          joint_jump(plan.candidates[layer - 1][from].q, plan.candidates[layer][to].q);
+      if (jump > options.max_joint_jump_rad) return kInf;
+      return options.joint_jump_weight_per_rad * jump;
+    };
+    const LayeredPathResult path = shortest_layered_path(cost, edge);
+    if (!path.found) {
+      std::ostringstream out;
+      out << "no gamma sequence keeps every joint jump within gamma.max_joint_jump_deg = "
+          << deg(options.max_joint_jump_rad) << " between point "
+          << inputs.path[path.blocked_layer - 1].id << " and point "
+          << inputs.path[path.blocked_layer].id;
+      plan.message = out.str();
+      plan.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return plan;
+    }
+    plan.total_cost = path.cost;
+    for (int p = 0; p < n_points; ++p) plan.points[p].chosen = path.nodes[p];
+  }
+  for (int p = 1; p < n_points; ++p) {
+    plan.points[p].joint_jump_rad = joint_jump(plan.candidates[p - 1][plan.points[p - 1].chosen].q,
+                                               plan.candidates[p][plan.points[p].chosen].q);
+  }
+  plan.success = true;
+  plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::ostringstream out;
+  out << "objective " << to_string(options.objective) << ", "
+      << (options.smooth ? "smoothed" : "per point") << ", total cost " << plan.total_cost;
+  plan.message = out.str();
+  return plan;
+}
+
+}  // namespace redmill::planner

@@ -1,0 +1,170 @@
+#pragma once
+// The gamma optimizer (DESIGN.md "Optimization", Eq. 3 and Fig. 3, plus path smoothing): for every
+// CL point and every redundant angle gamma on a grid, the joint solution that continues the path,
+// its joint limits and singularity margin, the tool-tip modes predicted at that posture, the
+// spectral radius of the milling map at the requested depth and the dynamic response (the
+// objective); then the gamma sequence along the path, either per point (smooth = false) or as the
+// shortest path over (point, gamma) nodes with a joint-jump penalty and a hard jump bound.
+//
+// Ceres style: GammaSearchOptions (documented defaults, check()), plan_gamma(), GammaPlan (what
+// happened, with a message; an infeasible job is a plan with success = false, not an error).
+// SI inside: metres, radians.
+#include <array>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "modal/error.hpp"
+#include "modal/progress.hpp"
+#include "robot/opw_robot.hpp"
+#include "stability/milling_model.hpp"
+#include "stability/sdm.hpp"
+
+namespace redmill::planner {
+
+// A cutter-location point in the workpiece frame: position and tool axis (I, J, K).
+struct ClPoint {
+  int id = 0;  // 1-based point number in the output files
+  Eigen::Vector3d position_m{0, 0, 0};
+  Eigen::Vector3d axis{0, 0, 1};  // normalised by tool_frame()
+};
+
+// The tool frame of DESIGN.md Eqs. 1-2 in the workpiece frame (robot::tool_frame of cl_path.hpp):
+// R = Rx(alpha) Ry(beta) Rz(gamma), (I, J, K) = (sin b, -sin a cos b, cos a cos b), p = point.
+Eigen::Isometry3d tool_frame(const ClPoint& point, double gamma_rad);
+
+enum class Objective { kDri, kRa, kSle };
+const char* to_string(Objective objective);  // "dri", "ra", "sle"
+Expected<Objective> parse_objective(const std::string& text);
+
+// Why a (point, gamma) node was removed; kOk for a feasible one. The order is the order of the
+// checks: the first failing constraint is recorded.
+enum class Constraint {
+  kOk,
+  kUnreachable,  // no IK solution (pose out of the workspace)
+  kJointLimits,  // solutions exist, none within the joint limits
+  kSingular,     // the in-limit solutions are all within the singularity margin
+  kModel,        // the modal map could not predict modes at the posture
+  kUnstable,     // spectral radius >= 1 at the requested depth
+  kResponse,     // the dynamic response could not be computed
+};
+const char* to_string(Constraint constraint);  // "ok", "unreachable", "joint_limits", ...
+inline constexpr int kConstraintCount = 7;
+
+// The dynamic response of a stable cut (µm, as the `redmill dri` JSON).
+struct ResponseMetrics {
+  double dri_um = 0.0;
+  double dri_literal = 0.0;
+  double sle_up_um = 0.0;
+  double sle_down_um = 0.0;
+  double ra_um = 0.0;
+  double rz_um = 0.0;
+};
+
+// Computes the response of one job (its modes already set to the posture's). One evaluator per
+// worker thread is made by the factory, so an evaluator may keep mutable workspaces.
+using ResponseEvaluator = std::function<Expected<ResponseMetrics>(const stability::MillingJob&)>;
+using ResponseEvaluatorFactory = std::function<ResponseEvaluator()>;
+
+// Tool-tip modes (milling frame x = feed, y = normal) at a joint vector; must be thread-safe.
+using ModesAtPosture = std::function<Expected<stability::ToolTipModes>(const robot::JointVector&)>;
+
+struct GammaSearchOptions {
+  // The gamma grid: min, min + step, ..., up to max (inclusive within step / 1000).
+  double gamma_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
+  double gamma_max_rad = 45.0 * 3.14159265358979323846 / 180.0;
+  double gamma_step_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  Objective objective = Objective::kDri;
+  // true: shortest path over (point, gamma) with the joint-jump penalty and bound below;
+  // false: the per-point optimum.
+  bool smooth = true;
+  // Penalty per rad of joint jump between consecutive points (objective units per rad). The jump
+  // is the largest absolute joint difference.
+  double joint_jump_weight_per_rad = 1.0;
+  // Hard bound on that jump; edges above it are forbidden (smooth = true only).
+  double max_joint_jump_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  // false: ignore the dynamics (no map, no stability, no response): kinematics only, every
+  // feasible node costs 0 and the smoothed plan minimises joint jumps.
+  bool dynamics = true;
+  // Singularity margin of the IK solutions.
+  robot::SingularityThresholds singularity;
+  // Starting configuration of the branch tracking: the first point's solution at the gamma
+  // nearest 0 is the in-limit, non-singular one nearest to it.
+  robot::JointVector reference_q = robot::JointVector::Zero();
+  stability::SdmOptions sdm;
+  // Worker threads over (point, gamma) nodes; 0 = std::thread::hardware_concurrency().
+  int threads = 0;
+
+  Expected<void> check() const;  // names the option and the value at fault
+  std::vector<double> gamma_grid() const;
+};
+
+// One (point, gamma) node of the sweep.
+struct GammaCandidate {
+  int point = 0;  // index into the path
+  double gamma_rad = 0.0;
+  Constraint reason = Constraint::kOk;
+  bool has_q = false;  // a joint solution was chosen (kinematically feasible)
+  robot::JointVector q = robot::JointVector::Zero();
+  int branch = -1;
+  double manipulability = std::numeric_limits<double>::quiet_NaN();
+  // Dynamics (NaN when not evaluated).
+  double spectral_radius = std::numeric_limits<double>::quiet_NaN();
+  bool stable = false;
+  ResponseMetrics response;
+  bool has_response = false;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  // Predicted first-mode stiffness and frequency per direction (x, y), NaN when not evaluated.
+  std::array<double, 2> stiffness_n_per_m{std::numeric_limits<double>::quiet_NaN(),
+                                          std::numeric_limits<double>::quiet_NaN()};
+  std::array<double, 2> frequency_hz{std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::quiet_NaN()};
+  std::string detail;  // extra text for kModel / kResponse / kUnreachable
+
+  bool feasible() const { return reason == Constraint::kOk; }
+};
+
+struct PointPlan {
+  int point = 0;
+  int chosen = -1;              // index into the point's candidates; -1 when none
+  int per_point_best = -1;      // the lowest-objective feasible candidate
+  int gamma_zero = -1;          // the candidate at gamma = 0, if on the grid
+  double joint_jump_rad = 0.0;  // from the previous point's chosen solution (0 for the first)
+  std::array<int, kConstraintCount> removed{};  // candidates removed per constraint
+};
+
+struct GammaPlan {
+  bool success = false;
+  bool cancelled = false;
+  std::string message;  // why it failed, or a one-line summary
+  std::vector<double> gammas_rad;
+  // candidates[point][gamma index]
+  std::vector<std::vector<GammaCandidate>> candidates;
+  std::vector<PointPlan> points;
+  double total_cost = 0.0;  // objective + jump penalty along the chosen path
+  int threads = 0;
+  double seconds = 0.0;
+
+  std::string brief_report() const;
+};
+
+struct PlannerInputs {
+  const robot::Robot* robot = nullptr;
+  std::vector<ClPoint> path;
+  stability::MillingJob job;          // tool, material, cut; its modes are replaced per posture
+  ModesAtPosture modes;               // required when options.dynamics
+  ResponseEvaluatorFactory response;  // required when options.dynamics
+};
+
+// Errors: invalid options or inputs (named). Infeasible jobs are plans with success = false.
+Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOptions& options,
+                               const ProgressCallback& progress = {});
+
+// The objective value of a response.
+double objective_value(Objective objective, const ResponseMetrics& response);
+
+}  // namespace redmill::planner

@@ -1,0 +1,251 @@
+#include "robot/planner/plan_io.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "modal/atomic_write.hpp"
+#include "modal/hdf5_file.hpp"
+
+namespace redmill::planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+double deg(double rad) { return rad * 180.0 / kPi; }
+
+// Shortest round-trip text of a finite number; empty for NaN.
+std::string number(double value) {
+  if (!std::isfinite(value)) return {};
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+nlohmann::json json_number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+void write_q(std::ostringstream& out, const GammaCandidate& c) {
+  for (int j = 0; j < 6; ++j) out << ',' << (c.has_q ? number(deg(c.q[j])) : std::string());
+}
+
+double dri_of(const GammaCandidate& c) { return c.has_response ? c.response.dri_um : kNan; }
+
+}  // namespace
+
+std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& path) {
+  std::ostringstream out;
+  out << "point_id,gamma_deg,feasible,reason,spectral_radius,stable,dri_um,q1_deg,q2_deg,q3_deg,"
+         "q4_deg,q5_deg,q6_deg,dri_literal,sle_up_um,sle_down_um,ra_um,rz_um,objective,"
+         "kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch\n";
+  for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
+    for (const auto& c : plan.candidates[p]) {
+      out << path[p].id << ',' << number(deg(c.gamma_rad)) << ',' << (c.feasible() ? 1 : 0) << ','
+          << to_string(c.reason) << ',' << number(c.spectral_radius) << ','
+          << (std::isfinite(c.spectral_radius) ? (c.stable ? "1" : "0") : "") << ','
+          << number(dri_of(c));
+      write_q(out, c);
+      const auto& r = c.response;
+      const bool h = c.has_response;
+      out << ',' << (h ? number(r.dri_literal) : "") << ',' << (h ? number(r.sle_up_um) : "") << ','
+          << (h ? number(r.sle_down_um) : "") << ',' << (h ? number(r.ra_um) : "") << ','
+          << (h ? number(r.rz_um) : "") << ',' << number(c.objective) << ','
+          << number(c.stiffness_n_per_m[0]) << ',' << number(c.stiffness_n_per_m[1]) << ','
+          << number(c.frequency_hz[0]) << ',' << number(c.frequency_hz[1]) << ','
+          << (c.has_q ? std::to_string(c.branch) : std::string()) << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string plan_csv(const GammaPlan& plan, const std::vector<ClPoint>& path) {
+  std::ostringstream out;
+  out << "point_id,gamma_deg,dri_um,spectral_radius,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,"
+         "objective,joint_jump_deg,per_point_best_gamma_deg\n";
+  for (const auto& point : plan.points) {
+    if (point.chosen < 0) continue;
+    const auto& c = plan.candidates[point.point][point.chosen];
+    out << path[point.point].id << ',' << number(deg(c.gamma_rad)) << ',' << number(dri_of(c))
+        << ',' << number(c.spectral_radius);
+    write_q(out, c);
+    out << ',' << number(c.objective) << ',' << number(deg(point.joint_jump_rad)) << ','
+        << (point.per_point_best >= 0
+                ? number(deg(plan.candidates[point.point][point.per_point_best].gamma_rad))
+                : std::string())
+        << '\n';
+  }
+  return out.str();
+}
+
+std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path,
+                         const GammaSearchOptions& options) {
+  nlohmann::json root;
+  root["success"] = plan.success;
+  root["cancelled"] = plan.cancelled;
+  root["message"] = plan.message;
+  root["objective"] = to_string(options.objective);
+  root["smooth"] = options.smooth;
+  root["dynamics"] = options.dynamics;
+  root["gamma_min_deg"] = deg(options.gamma_min_rad);
+  root["gamma_max_deg"] = deg(options.gamma_max_rad);
+  root["gamma_step_deg"] = deg(options.gamma_step_rad);
+  root["max_joint_jump_deg"] = deg(options.max_joint_jump_rad);
+  root["joint_jump_weight_per_deg"] = options.joint_jump_weight_per_rad * kPi / 180.0;
+  root["points"] = plan.candidates.size();
+  root["gamma_values"] = plan.gammas_rad.size();
+  root["threads"] = plan.threads;
+  root["seconds"] = plan.seconds;
+  root["total_cost"] = json_number(plan.total_cost);
+  std::array<int, kConstraintCount> removed{};
+  nlohmann::json per_point = nlohmann::json::array();
+  for (const auto& point : plan.points) {
+    const auto& row = plan.candidates[point.point];
+    nlohmann::json entry;
+    entry["point_id"] = path[point.point].id;
+    int feasible = 0, stable = 0;
+    for (const auto& c : row) {
+      feasible += c.feasible() ? 1 : 0;
+      stable += c.stable ? 1 : 0;
+    }
+    entry["feasible_gammas"] = feasible;
+    entry["stable_gammas"] = stable;
+    nlohmann::json active = nlohmann::json::object();
+    for (int k = 1; k < kConstraintCount; ++k) {
+      removed[k] += point.removed[k];
+      if (point.removed[k] > 0) active[to_string(static_cast<Constraint>(k))] = point.removed[k];
+    }
+    entry["active_constraints"] = active;
+    const GammaCandidate* zero = point.gamma_zero >= 0 ? &row[point.gamma_zero] : nullptr;
+    entry["objective_at_gamma0"] = json_number(zero && zero->feasible() ? zero->objective : kNan);
+    entry["dri_um_at_gamma0"] = json_number(zero ? dri_of(*zero) : kNan);
+    entry["spectral_radius_at_gamma0"] = json_number(zero ? zero->spectral_radius : kNan);
+    entry["gamma0_reason"] = zero ? to_string(zero->reason) : "not_on_grid";
+    entry["per_point_best_gamma_deg"] =
+        json_number(point.per_point_best >= 0 ? deg(row[point.per_point_best].gamma_rad) : kNan);
+    if (point.chosen >= 0) {
+      const auto& c = row[point.chosen];
+      entry["best_gamma_deg"] = deg(c.gamma_rad);
+      entry["objective"] = json_number(c.objective);
+      entry["dri_um"] = json_number(dri_of(c));
+      entry["spectral_radius"] = json_number(c.spectral_radius);
+      entry["stability_margin"] = json_number(1.0 - c.spectral_radius);
+      entry["joint_jump_deg"] = deg(point.joint_jump_rad);
+      std::vector<double> q(6);
+      for (int j = 0; j < 6; ++j) q[j] = deg(c.q[j]);
+      entry["q_deg"] = q;
+      double improvement = kNan;
+      if (zero && zero->feasible() && std::abs(zero->objective) > 0.0) {
+        improvement = 100.0 * (zero->objective - c.objective) / zero->objective;
+      }
+      entry["improvement_over_gamma0_percent"] = json_number(improvement);
+    } else {
+      entry["best_gamma_deg"] = nullptr;
+    }
+    per_point.push_back(entry);
+  }
+  nlohmann::json removed_json = nlohmann::json::object();
+  for (int k = 1; k < kConstraintCount; ++k) {
+    removed_json[to_string(static_cast<Constraint>(k))] = removed[k];
+  }
+  root["removed"] = removed_json;
+  root["per_point"] = per_point;
+  return root.dump(2) + "\n";
+}
+
+Expected<void> write_plan_h5(const std::filesystem::path& file, const GammaPlan& plan,
+                             const std::vector<ClPoint>& path) {
+  return write_atomically(file, [&](const std::filesystem::path& temporary) -> Expected<void> {
+    auto root = h5::create_file(temporary);
+    if (!root) return tl::unexpected(root.error());
+    const std::uint64_t P = plan.candidates.size();
+    const std::uint64_t G = plan.gammas_rad.size();
+    auto check = [](Expected<void> ok) { return ok; };
+    if (auto ok = check(root->set_attribute("schema", std::string_view("redmill.gamma_plan"))); !ok)
+      return ok;
+    if (auto ok = root->set_attribute("schema_version", std::int64_t{1}); !ok) return ok;
+    if (auto ok = root->set_attribute("message", std::string_view(plan.message)); !ok) return ok;
+    if (auto ok = root->set_attribute("success", std::int64_t{plan.success ? 1 : 0}); !ok) {
+      return ok;
+    }
+    std::vector<double> gamma(G);
+    for (std::size_t g = 0; g < G; ++g) gamma[g] = deg(plan.gammas_rad[g]);
+    if (auto ok = root->write("gamma_deg", gamma, {G}, "deg"); !ok) return ok;
+    std::vector<std::int64_t> ids(P);
+    for (std::size_t p = 0; p < P; ++p) ids[p] = path[p].id;
+    if (auto ok = root->write("point_id", ids, {P}, "1"); !ok) return ok;
+
+    auto sweep = root->create_group("sweep");
+    if (!sweep) return tl::unexpected(sweep.error());
+    std::vector<std::int32_t> reason(P * G);
+    std::vector<double> rho(P * G), objective(P * G), dri(P * G), kx(P * G), ky(P * G),
+        q(P * G * 6);
+    for (std::size_t p = 0; p < P; ++p) {
+      for (std::size_t g = 0; g < G; ++g) {
+        const auto& c = plan.candidates[p][g];
+        const std::size_t i = p * G + g;
+        reason[i] = static_cast<std::int32_t>(c.reason);
+        rho[i] = c.spectral_radius;
+        objective[i] = c.objective;
+        dri[i] = dri_of(c);
+        kx[i] = c.stiffness_n_per_m[0];
+        ky[i] = c.stiffness_n_per_m[1];
+        for (int j = 0; j < 6; ++j) q[i * 6 + j] = c.has_q ? deg(c.q[j]) : kNan;
+      }
+    }
+    std::vector<std::string> names;
+    for (int k = 0; k < kConstraintCount; ++k)
+      names.push_back(to_string(static_cast<Constraint>(k)));
+    if (auto ok = sweep->write("reason", reason, {P, G}, "1"); !ok) return ok;
+    if (auto ok = sweep->write_strings("reason_names", names); !ok) return ok;
+    if (auto ok = sweep->write("spectral_radius", rho, {P, G}, "1"); !ok) return ok;
+    if (auto ok = sweep->write("objective", objective, {P, G}, "1"); !ok) return ok;
+    if (auto ok = sweep->write("dri_um", dri, {P, G}, "um"); !ok) return ok;
+    if (auto ok = sweep->write("kx_n_per_m", kx, {P, G}, "N/m"); !ok) return ok;
+    if (auto ok = sweep->write("ky_n_per_m", ky, {P, G}, "N/m"); !ok) return ok;
+    if (auto ok = sweep->write("q_deg", q, {P, G, 6}, "deg"); !ok) return ok;
+
+    auto group = root->create_group("plan");
+    if (!group) return tl::unexpected(group.error());
+    std::vector<double> chosen_gamma(P, kNan), chosen_objective(P, kNan), chosen_rho(P, kNan),
+        chosen_q(P * 6, kNan);
+    for (const auto& point : plan.points) {
+      if (point.chosen < 0) continue;
+      const auto& c = plan.candidates[point.point][point.chosen];
+      chosen_gamma[point.point] = deg(c.gamma_rad);
+      chosen_objective[point.point] = c.objective;
+      chosen_rho[point.point] = c.spectral_radius;
+      for (int j = 0; j < 6; ++j) chosen_q[point.point * 6 + j] = deg(c.q[j]);
+    }
+    if (auto ok = group->write("gamma_deg", chosen_gamma, {P}, "deg"); !ok) return ok;
+    if (auto ok = group->write("objective", chosen_objective, {P}, "1"); !ok) return ok;
+    if (auto ok = group->write("spectral_radius", chosen_rho, {P}, "1"); !ok) return ok;
+    if (auto ok = group->write("q_deg", chosen_q, {P, 6}, "deg"); !ok) return ok;
+    return {};
+  });
+}
+
+Expected<void> write_plan_outputs(const std::filesystem::path& folder, const GammaPlan& plan,
+                                  const std::vector<ClPoint>& path,
+                                  const GammaSearchOptions& options) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) return fail(folder.string() + ": cannot create the folder: " + error.message());
+  if (auto ok = write_text_atomically(folder / "gamma_sweep.csv", gamma_sweep_csv(plan, path));
+      !ok) {
+    return ok;
+  }
+  if (plan.success) {
+    if (auto ok = write_text_atomically(folder / "plan.csv", plan_csv(plan, path)); !ok) return ok;
+  }
+  if (auto ok = write_text_atomically(folder / "summary.json", summary_json(plan, path, options));
+      !ok) {
+    return ok;
+  }
+  return write_plan_h5(folder / "result.h5", plan, path);
+}
+
+}  // namespace redmill::planner

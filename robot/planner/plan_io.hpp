@@ -1,0 +1,44 @@
+#pragma once
+// Writers of the optimizer's outputs (INTERFACE.md "The gamma optimizer"), all atomic:
+//   gamma_sweep.csv  point_id,gamma_deg,feasible,reason,spectral_radius,stable,dri_um,
+//                    q1_deg..q6_deg, then added columns dri_literal,sle_up_um,sle_down_um,ra_um,
+//                    rz_um,objective,kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch
+//   plan.csv         point_id,gamma_deg,dri_um,spectral_radius,q1_deg..q6_deg, then objective,
+//                    joint_jump_deg, per_point_best_gamma_deg
+//   summary.json     see summary_json()
+//   result.h5        schema "redmill.gamma_plan" v1: /gamma_deg (G), /sweep/{reason (P x G, "1",
+//                    Constraint code), spectral_radius, objective, dri_um, kx_n_per_m, ky_n_per_m
+//                    (P x G), q_deg (P x G x 6)}, /plan/{gamma_deg, objective, spectral_radius
+//                    (P), q_deg (P x 6)}; empty values are NaN.
+// Empty CSV cells stand for values not computed (an infeasible node has no spectral radius).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "modal/error.hpp"
+#include "robot/planner/gamma_planner.hpp"
+
+namespace redmill::planner {
+
+std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& path);
+std::string plan_csv(const GammaPlan& plan, const std::vector<ClPoint>& path);
+
+// summary.json: {"success", "message", "objective", "smooth", "points", "gamma_values",
+// "threads", "seconds", "total_cost", "removed": {constraint: count},
+// "per_point": [{"point_id", "best_gamma_deg", "per_point_best_gamma_deg", "objective",
+//   "objective_at_gamma0", "improvement_over_gamma0_percent", "dri_um", "dri_um_at_gamma0",
+//   "spectral_radius", "stability_margin" (1 - rho), "spectral_radius_at_gamma0",
+//   "feasible_gammas", "stable_gammas", "joint_jump_deg", "active_constraints": {name: count}}]}
+std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path,
+                         const GammaSearchOptions& options);
+
+// Writes gamma_sweep.csv, plan.csv (when the plan succeeded), summary.json and result.h5 into
+// `folder` (created if needed).
+Expected<void> write_plan_outputs(const std::filesystem::path& folder, const GammaPlan& plan,
+                                  const std::vector<ClPoint>& path,
+                                  const GammaSearchOptions& options);
+
+Expected<void> write_plan_h5(const std::filesystem::path& file, const GammaPlan& plan,
+                             const std::vector<ClPoint>& path);
+
+}  // namespace redmill::planner

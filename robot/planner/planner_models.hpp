@@ -1,0 +1,18 @@
+#pragma once
+// The planner's adapters to the lower modules: tool-tip modes from a posture map, and the
+// dynamic response (DRI, SLE, roughness) of stability/dynamic_response_index.hpp.
+#include "idw/posture_map.hpp"
+#include "robot/planner/gamma_planner.hpp"
+#include "stability/dynamic_response_index.hpp"
+
+namespace redmill::planner {
+
+// Modes predicted by the map at q (x = feed, y = normal); a prediction with no mode in either
+// direction is an error. The map must outlive the function.
+ModesAtPosture modes_from_map(const idw::PostureMap& map);
+
+// One stability::dynamic_response call per (point, gamma), with one workspace per thread.
+ResponseEvaluatorFactory dynamic_response_evaluator(
+    const stability::DynamicResponseOptions& options = {});
+
+}  // namespace redmill::planner
