@@ -145,6 +145,25 @@ TEST(Sdm, BadInputNamesTheKey) {
   EXPECT_NE(message(bad).find("modes"), std::string::npos);
 }
 
+TEST(Sdm, HelixWithOneSliceIsATimeShift) {
+  // One axial slice only shifts the engagement in time: the Floquet multipliers are unchanged.
+  // With several slices the engagement spreads and the multipliers change.
+  MillingJob straight = benchmark_job(MillingKind::kDown, 0.2, 9000.0, 1.5e-3);
+  straight.tool.diameter_m = 0.006;  // flute lag over the depth: 0.5 rad
+  MillingJob helix = straight;
+  helix.tool.helix_rad = 45.0 * std::numbers::pi / 180.0;
+  SdmOptions options;
+  options.steps = 40;
+  const double r0 = sdm_stability(straight, options)->spectral_radius;
+  // (Not exactly equal: the shifted grid splits the arc differently; measured 1e-5.)
+  EXPECT_NEAR(sdm_stability(helix, options)->spectral_radius, r0, 1e-4 * r0);
+  helix.axial_slices = 8;
+  auto sliced = sdm_stability(helix, options);
+  ASSERT_TRUE(sliced);
+  EXPECT_GT(std::abs(sliced->spectral_radius - r0), 5e-4 * r0);  // measured 1.3e-3
+  EXPECT_GT(sliced->cutting_steps, 8);  // entry and exit of every slice are nodes
+}
+
 TEST(Sdm, ReportsTheMethod) {
   SdmResult r;
   r.order = SdmOrder::kZeroth;
