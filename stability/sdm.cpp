@@ -114,13 +114,14 @@ void expm(const MatrixXd& a, MatrixXd& out, MatrixXd& term, MatrixXd& tmp) {
   const double scale = std::ldexp(1.0, -squarings);
   out.setIdentity();
   term.setIdentity();
+  // Small matrices: coefficient-based (lazy) products avoid the blocked GEMM's overhead.
   for (int j = 1; j <= 12; ++j) {
-    tmp.noalias() = term * a;
+    tmp.noalias() = term.lazyProduct(a);
     term = tmp * (scale / j);
     out += term;
   }
   for (int s = 0; s < squarings; ++s) {
-    tmp.noalias() = out * out;
+    tmp.noalias() = out.lazyProduct(out);
     out.swap(tmp);
   }
 }
