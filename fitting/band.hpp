@@ -16,6 +16,10 @@ struct FrfBand {
   Eigen::MatrixXd coherence;  // bins x FRFs; 1 where the FRF carries no coherence
   double df_hz = 0.0;
   FrfForm form = FrfForm::kReceptance;
+  // Decay rate sigma (1/s) of the exponential window the FRF was estimated with (0: none). The
+  // windowed FRF of form p is (sigma + i w)^p sum_r A_r / (i w - (s_r - sigma)) + ...
+  // (modal/frf_estimation.hpp), so the models use (sigma + i w) in their form factor.
+  double exp_window_decay_per_s = 0.0;
 
   Eigen::Index bins() const { return f_hz.size(); }
   Eigen::Index frfs() const { return values.cols(); }

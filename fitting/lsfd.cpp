@@ -48,7 +48,8 @@ Expected<std::vector<ResidueModel>> estimate_residues(const FrfBand& band,
   for (std::size_t b = 0; b < bins.size(); ++b) {
     const auto row = static_cast<Eigen::Index>(b);
     const std::complex<double> iw = kI * (kTwoPi * band.f_hz(bins[b]));
-    const std::complex<double> factor = ipow(iw, p);
+    const std::complex<double> x = iw + band.exp_window_decay_per_s;
+    const std::complex<double> factor = ipow(x, p);
     for (Eigen::Index r = 0; r < n_modes; ++r) {
       const std::complex<double> s = poles[static_cast<std::size_t>(r)].s;
       const std::complex<double> g1 = 1.0 / (iw - s), g2 = 1.0 / (iw - std::conj(s));
@@ -56,7 +57,7 @@ Expected<std::vector<ResidueModel>> estimate_residues(const FrfBand& band,
       basis(row, 2 * r + 1) = factor * (kI * g1 - kI * g2);
     }
     Eigen::Index c = 2 * n_modes;
-    if (options.lower_residual) basis(row, c++) = ipow(iw, p - 2);
+    if (options.lower_residual) basis(row, c++) = ipow(x, p - 2);
     if (options.upper_residual) basis(row, c++) = factor;
   }
   std::vector<ResidueModel> models;
@@ -91,33 +92,35 @@ Expected<std::vector<ResidueModel>> estimate_residues(const FrfBand& band,
 }
 
 std::complex<double> evaluate_model(double f_hz, FrfForm form, const std::vector<Pole>& poles,
-                                    const ResidueModel& model) {
+                                    const ResidueModel& model, double window_sigma) {
   const int p = form_power(form);
   const std::complex<double> iw = kI * (kTwoPi * f_hz);
+  const std::complex<double> x = iw + window_sigma;
   std::complex<double> sum(0.0, 0.0);
   for (std::size_t r = 0; r < poles.size() && r < model.residues.size(); ++r) {
     const std::complex<double> s = poles[r].s, a = model.residues[r];
     sum += a / (iw - s) + std::conj(a) / (iw - std::conj(s));
   }
-  const std::complex<double> factor = ipow(iw, p);
+  const std::complex<double> factor = ipow(x, p);
   std::complex<double> h = factor * sum + model.upper_residual * factor;
-  if (f_hz != 0.0 || p >= 2) h += model.lower_residual * ipow(iw, p - 2);
+  if (std::abs(x) > 0.0 || p >= 2) h += model.lower_residual * ipow(x, p - 2);
   return h;
 }
 
 Eigen::VectorXcd synthesize(const Eigen::VectorXd& f_hz, FrfForm form,
-                            const std::vector<Pole>& poles, const ResidueModel& model) {
+                            const std::vector<Pole>& poles, const ResidueModel& model,
+                            double window_sigma) {
   Eigen::VectorXcd out(f_hz.size());
   for (Eigen::Index k = 0; k < f_hz.size(); ++k)
-    out(k) = evaluate_model(f_hz(k), form, poles, model);
+    out(k) = evaluate_model(f_hz(k), form, poles, model, window_sigma);
   return out;
 }
 
 Eigen::VectorXcd mode_contribution(const Eigen::VectorXd& f_hz, FrfForm form, const Pole& pole,
-                                   std::complex<double> residue) {
+                                   std::complex<double> residue, double window_sigma) {
   ResidueModel single;
   single.residues = {residue};
-  return synthesize(f_hz, form, {pole}, single);
+  return synthesize(f_hz, form, {pole}, single, window_sigma);
 }
 
 }  // namespace redmill::fitting

@@ -3,8 +3,9 @@
 // lower and upper residual terms, and synthesis of the fitted model.
 //
 // The model of an FRF of form p (0 receptance, 1 mobility, 2 accelerance) is
-//   H(w) = (iw)^p sum_r [A_r / (iw - s_r) + conj(A_r) / (iw - conj(s_r))]
-//          + L (iw)^(p-2) + U (iw)^p,
+//   H(w) = (x)^p sum_r [A_r / (iw - s_r) + conj(A_r) / (iw - conj(s_r))]
+//          + L x^(p-2) + U x^p,   x = sigma + iw,
+// sigma being the exponential window's decay rate (0 without a window; FrfBand),
 // so A_r is always the receptance residue (m/(N s)), L the lower residual (inverse mass, the
 // modes below the band) and U the upper residual (flexibility, the modes above it); L and U are
 // real.
@@ -40,12 +41,13 @@ Expected<std::vector<ResidueModel>> estimate_residues(const FrfBand& band,
 // The model at frequency f_hz (the lower-residual term is left out at 0 Hz, where it is infinite
 // for receptance and mobility).
 std::complex<double> evaluate_model(double f_hz, FrfForm form, const std::vector<Pole>& poles,
-                                    const ResidueModel& model);
+                                    const ResidueModel& model, double window_sigma = 0.0);
 Eigen::VectorXcd synthesize(const Eigen::VectorXd& f_hz, FrfForm form,
-                            const std::vector<Pole>& poles, const ResidueModel& model);
+                            const std::vector<Pole>& poles, const ResidueModel& model,
+                            double window_sigma = 0.0);
 // The contribution of one mode (pole and its conjugate) alone.
 Eigen::VectorXcd mode_contribution(const Eigen::VectorXd& f_hz, FrfForm form, const Pole& pole,
-                                   std::complex<double> residue);
+                                   std::complex<double> residue, double window_sigma = 0.0);
 
 // Whether bin frequency f_hz can be used with the lower residual of this form (not at 0 Hz
 // for receptance and mobility).

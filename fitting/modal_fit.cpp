@@ -101,6 +101,7 @@ FitResult fit_modes(const std::vector<Frf>& frfs, const FitOptions& options) {
                                   ? options.exp_window_decay_per_s
                                   : frfs.front().windows.exp_window_decay_per_s;
   summary.exp_window_decay_per_s = sigma_window;
+  band->exp_window_decay_per_s = sigma_window;
 
   if (!report(options.progress, {"poles", 0, 4})) return failed(std::move(result), "cancelled");
   auto sweep = estimate_poles(*band, options.sweep);
@@ -129,9 +130,10 @@ FitResult fit_modes(const std::vector<Frf>& frfs, const FitOptions& options) {
   if (!models) return failed(std::move(result), models.error().message);
   result.models = *models;
   for (Eigen::Index j = 0; j < band->frfs(); ++j) {
-    summary.lsfd_synthesis_error.push_back(relative_error(
-        synthesize(band->f_hz, band->form, model_poles, result.models[static_cast<std::size_t>(j)]),
-        band->values.col(j)));
+    summary.lsfd_synthesis_error.push_back(
+        relative_error(synthesize(band->f_hz, band->form, model_poles,
+                                  result.models[static_cast<std::size_t>(j)], sigma_window),
+                       band->values.col(j)));
   }
 
   if (options.refine) {
@@ -151,9 +153,10 @@ FitResult fit_modes(const std::vector<Frf>& frfs, const FitOptions& options) {
     }
   }
   for (Eigen::Index j = 0; j < band->frfs(); ++j) {
-    summary.synthesis_error.push_back(relative_error(
-        synthesize(band->f_hz, band->form, model_poles, result.models[static_cast<std::size_t>(j)]),
-        band->values.col(j)));
+    summary.synthesis_error.push_back(
+        relative_error(synthesize(band->f_hz, band->form, model_poles,
+                                  result.models[static_cast<std::size_t>(j)], sigma_window),
+                       band->values.col(j)));
   }
 
   const auto n_reported = static_cast<std::ptrdiff_t>(selection.poles.size());
@@ -182,14 +185,16 @@ FitResult fit_modes(const std::vector<Frf>& frfs, const FitOptions& options) {
     result.corrected_poles.push_back(corrected);
   }
   for (std::size_t j = 0; j < result.models.size(); ++j) {
-    const Eigen::VectorXcd fit = synthesize(band->f_hz, band->form, model_poles, result.models[j]);
+    const Eigen::VectorXcd fit =
+        synthesize(band->f_hz, band->form, model_poles, result.models[j], sigma_window);
     std::vector<Mode> modes;
     std::vector<ModeQuality> quality;
     for (std::size_t r = 0; r < result.poles.size(); ++r) {
       const std::complex<double> a = result.models[j].residues[r];
       modes.push_back(mode_from_pole(result.corrected_poles[r], a));
       ModeQuality q;
-      const Eigen::VectorXcd alone = mode_contribution(band->f_hz, band->form, result.poles[r], a);
+      const Eigen::VectorXcd alone =
+          mode_contribution(band->f_hz, band->form, result.poles[r], a, sigma_window);
       q.contribution = fit.norm() > 0.0 ? alone.norm() / fit.norm() : 0.0;
       const double phase = std::arg(a) * kRadToDeg;
       q.residue_phase_error_deg = std::min(std::abs(phase - 90.0), std::abs(phase + 90.0));

@@ -50,8 +50,8 @@ RefineResult refine_model(const FrfBand& band, const std::vector<Pole>& poles,
     }
     residual_blocks[j] = {options.lower_residual ? models[j].lower_residual * scales[j] : 0.0,
                           options.upper_residual ? models[j].upper_residual * scales[j] : 0.0};
-    auto* cost =
-        new internal::FrfModelCost(std::move(omega), std::move(data), std::move(weight), p, m);
+    auto* cost = new internal::FrfModelCost(std::move(omega), std::move(data), std::move(weight), p,
+                                            m, band.exp_window_decay_per_s);
     problem.AddResidualBlock(cost, nullptr, pole_block.data(), res.data(),
                              residual_blocks[j].data());
     if (!options.lower_residual && !options.upper_residual) {

@@ -10,19 +10,20 @@
 namespace redmill::fitting::internal {
 
 // Residuals 2 per bin: w_k [Re, Im](model(w_k) - H_k) with
-//   model = (iw)^p sum_r [A_r/(iw - s_r) + conj(A_r)/(iw - conj(s_r))] + L (iw)^(p-2) + U (iw)^p,
-//   s_r = -sigma_r + i omega_dr.
+//   model = x^p sum_r [A_r/(iw - s_r) + conj(A_r)/(iw - conj(s_r))] + L x^(p-2) + U x^p,
+//   s_r = -sigma_r + i omega_dr, x = window_sigma + iw (window_sigma: exponential window decay).
 // Parameter blocks: [0] poles (sigma_0, omega_d0, sigma_1, ...), 2M values;
 //                   [1] residues (Re A_0, Im A_0, ...), 2M values; [2] residual terms (L, U).
 class FrfModelCost final : public ceres::CostFunction {
  public:
   FrfModelCost(std::vector<double> omega, std::vector<std::complex<double>> data,
-               std::vector<double> weight, int power, int modes)
+               std::vector<double> weight, int power, int modes, double window_sigma = 0.0)
       : omega_(std::move(omega)),
         data_(std::move(data)),
         weight_(std::move(weight)),
         power_(power),
-        modes_(modes) {
+        modes_(modes),
+        window_sigma_(window_sigma) {
     set_num_residuals(static_cast<int>(2 * omega_.size()));
     mutable_parameter_block_sizes()->push_back(2 * modes);
     mutable_parameter_block_sizes()->push_back(2 * modes);
@@ -38,10 +39,11 @@ class FrfModelCost final : public ceres::CostFunction {
     const int m = modes_;
     for (std::size_t k = 0; k < omega_.size(); ++k) {
       const std::complex<double> iw = i * omega_[k];
+      const std::complex<double> x = iw + window_sigma_;
       std::complex<double> factor(1.0, 0.0), low(1.0, 0.0);
-      for (int q = 0; q < power_; ++q) factor *= iw;
-      for (int q = 0; q < power_ - 2; ++q) low *= iw;
-      for (int q = power_ - 2; q < 0; ++q) low /= iw;
+      for (int q = 0; q < power_; ++q) factor *= x;
+      for (int q = 0; q < power_ - 2; ++q) low *= x;
+      for (int q = power_ - 2; q < 0; ++q) low /= x;
       std::complex<double> sum(0.0, 0.0);
       const double w = weight_[k];
       const auto row = static_cast<int>(2 * k);
@@ -88,6 +90,7 @@ class FrfModelCost final : public ceres::CostFunction {
   std::vector<double> weight_;
   int power_;
   int modes_;
+  double window_sigma_;
 };
 
 }  // namespace redmill::fitting::internal

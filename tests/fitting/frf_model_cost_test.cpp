@@ -14,6 +14,7 @@ TEST(FrfModelCost, AnalyticJacobianMatchesNumericForEveryForm) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int power = 0; power <= 2; ++power) {
     for (int modes : {1, 3}) {
+      const double window_sigma = modes == 3 ? 4.0 : 0.0;
       std::vector<double> omega, weight;
       std::vector<std::complex<double>> data;
       for (int k = 1; k <= 40; ++k) {
@@ -21,7 +22,7 @@ TEST(FrfModelCost, AnalyticJacobianMatchesNumericForEveryForm) {
         weight.push_back(0.5 + 0.5 * std::abs(u(rng)));
         data.emplace_back(u(rng), u(rng));
       }
-      FrfModelCost cost(omega, data, weight, power, modes);
+      FrfModelCost cost(omega, data, weight, power, modes, window_sigma);
       std::vector<double> poles, residues, terms = {u(rng), u(rng)};
       for (int r = 0; r < modes; ++r) {
         poles.push_back(20.0 + 10.0 * std::abs(u(rng)));   // sigma

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/fitting/synthetic.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace redmill::fitting {
 namespace {
@@ -63,7 +64,9 @@ TEST(FitModes, CleanTwoModeReceptanceLscf) {
 
 TEST(FitModes, NoisyTwoModeReceptance) {
   for (const PoleMethod method : {PoleMethod::kLsce, PoleMethod::kLscf}) {
-    for (unsigned seed : {1u, 2u, 3u}) {
+    const unsigned first = redmill::testing::test_seed(1);
+    for (unsigned seed = first;
+         seed < first + static_cast<unsigned>(redmill::testing::test_count(3)); ++seed) {
       const Frf frf = make_frf(kTwoModes, FrfForm::kReceptance, 0.0, 0.5, 2001, 1e-3, seed);
       FitOptions options;
       options.sweep.method = method;
@@ -124,6 +127,13 @@ TEST(FitModes, ExponentialWindowDampingIsRemoved) {
   const FitResult biased = fit_modes(frf, uncorrected);
   ASSERT_TRUE(biased.summary.success);
   EXPECT_GT(rel(biased.modes[0][0].damping_ratio, 0.02), 0.3);
+}
+
+TEST(FitModes, ExponentialWindowOnAccelerance) {
+  const double sigma_w = 6.0;  // 1/s; ignoring it in the form factor would bias the masses ~1 %
+  Frf frf = make_frf(kTwoModes, FrfForm::kAccelerance, 0.0, 0.5, 2001, 0.0, 1, sigma_w);
+  frf.windows.exp_window_decay_per_s = sigma_w;
+  expect_modes(fit_modes(frf, FitOptions{}), kTwoModes, 1e-5, 1e-3, 1e-3);
 }
 
 TEST(FitModes, NearFrequenciesSelectThoseModesOnly) {

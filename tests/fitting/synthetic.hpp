@@ -40,7 +40,8 @@ inline Frf make_frf(const std::vector<TrueMode>& modes, FrfForm form, double f0,
       const std::complex<double> a(0.0, -1.0 / (2.0 * m.mass_kg * wd));
       h += a / (iw - s) + std::conj(a) / (iw - std::conj(s));
     }
-    for (int q = 0; q < p; ++q) h *= iw;
+    // A windowed FRF samples the Laplace transform at sigma + iw (modal/frf_estimation.hpp).
+    for (int q = 0; q < p; ++q) h *= iw + extra_sigma;
     frf.f_hz(k) = f;
     frf.values(k) = h;
   }
