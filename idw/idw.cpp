@@ -28,8 +28,8 @@ Expected<void> JointMetric::validate() const {
 
 double joint_difference(double a, double b, bool wrap) {
   double d = a - b;
-  if (wrap) {
-    d = std::remainder(d, 2.0 * kPi);  // in [-pi, pi]
+  if (wrap && (d > kPi || d <= -kPi)) {  // the common in-range case costs one comparison
+    d -= 2.0 * kPi * std::floor((d + kPi) / (2.0 * kPi));  // in [-pi, pi)
     if (d <= -kPi) d += 2.0 * kPi;
   }
   return d;

@@ -1,0 +1,434 @@
+// `redmill map build|predict|validate`: the posture modal map (idw/).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <limits>
+
+#include <unistd.h>
+#include <memory>
+#include <sstream>
+
+#include "idw/map_file.hpp"
+#include "idw/posture_map.hpp"
+#include "modal/atomic_write.hpp"
+#include "modal/campaign_io.hpp"
+#include "robot/opw_robot.hpp"
+#include "robot/robot_io.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/terminal.hpp"
+
+namespace redmill::cli {
+namespace {
+
+using namespace redmill::idw;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadPerDeg = kPi / 180.0;
+const char* const kDirectionName[] = {"x", "y"};
+
+std::vector<double> parse_list(const std::string& text, const std::string& flag, std::size_t n) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size() && item.find_first_not_of(" \t", used) != std::string::npos) {
+        throw std::invalid_argument(item);
+      }
+    } catch (const std::exception&) {
+      throw CommandError(flag + " '" + text + "': '" + item + "' is not a number");
+    }
+  }
+  if (values.size() != n) {
+    throw CommandError(flag + " '" + text + "': expected " + std::to_string(n) +
+                       " comma-separated numbers, got " + std::to_string(values.size()));
+  }
+  return values;
+}
+
+nlohmann::json mode_json(const PredictedMode& pm, bool with_std) {
+  nlohmann::json j = {{"f_hz", pm.mode.natural_frequency_hz},
+                      {"zeta", pm.mode.damping_ratio},
+                      {"modal_mass_kg", pm.mode.modal_mass_kg},
+                      {"stiffness_n_per_m", pm.mode.stiffness_n_per_m},
+                      {"residue", {pm.mode.residue.real(), pm.mode.residue.imag()}}};
+  if (with_std) {
+    j["f_std_hz"] = pm.natural_frequency_std_hz;
+    j["zeta_std"] = pm.damping_ratio_std;
+    j["modal_mass_std_kg"] = pm.modal_mass_std_kg;
+    j["stiffness_std_n_per_m"] = pm.stiffness_std_n_per_m;
+  }
+  return j;
+}
+
+PostureMap load_map(const std::string& path) {
+  auto map = read_map(path);
+  if (!map) throw CommandError(map.error().message);
+  return std::move(*map);
+}
+
+void setup_build(CLI::App& map) {
+  struct Args {
+    std::string campaign, out, method = "idw", joint_weights, kernel = "matern52";
+    double power = 1.0, far_distance_deg = 0.0;
+    int neighbours = 0, restarts = 3;
+    bool no_wrap = false, gp_linear = false, use_ground_truth = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = map.add_subcommand("build", "Build a posture map from a processed campaign");
+  cmd->add_option("--campaign", a->campaign, "Processed campaign file (.h5) with modes")
+      ->required();
+  cmd->add_option("--out", a->out, "Map file to write (.h5)")->required();
+  cmd->add_option("--method", a->method, "idw (the paper's) or gp (Gaussian process)")
+      ->capture_default_str();
+  cmd->add_option("--power", a->power, "IDW power p in d^-p (paper: 1)")->capture_default_str();
+  cmd->add_option("--neighbours", a->neighbours, "IDW: nearest samples used (0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--joint-weights", a->joint_weights,
+                  "w1,...,w6: per-joint multipliers of the angle differences in the metric");
+  cmd->add_flag("--no-wrap", a->no_wrap, "Do not treat angles 360 deg apart as equal");
+  cmd->add_option("--far-distance-deg", a->far_distance_deg,
+                  "Warn beyond this distance to the nearest sample (0 = automatic)")
+      ->capture_default_str();
+  cmd->add_option("--kernel", a->kernel, "GP kernel: matern52 or se")->capture_default_str();
+  cmd->add_flag("--gp-linear", a->gp_linear, "GP of the parameters themselves, not their logs");
+  cmd->add_option("--gp-restarts", a->restarts, "GP hyperparameter fit restarts")
+      ->capture_default_str();
+  cmd->add_flag("--use-ground-truth", a->use_ground_truth,
+                "Use the campaign's ground-truth modes (synthetic campaigns)");
+  cmd->callback([a] {
+    MapSettings settings;
+    auto method = parse_map_method(a->method);
+    if (!method) throw CommandError("--method: " + method.error().message);
+    settings.method = *method;
+    settings.idw.power = a->power;
+    settings.idw.neighbours = a->neighbours;
+    settings.idw.metric.wrap_angles = !a->no_wrap;
+    settings.gp.wrap_angles = !a->no_wrap;
+    if (!a->joint_weights.empty()) {
+      const auto w = parse_list(a->joint_weights, "--joint-weights", kJoints);
+      for (int j = 0; j < kJoints; ++j) settings.idw.metric.joint_weights[j] = w[j];
+    }
+    settings.far_distance_rad = a->far_distance_deg * kRadPerDeg;
+    auto kernel = parse_gp_kernel(a->kernel);
+    if (!kernel) throw CommandError("--kernel: " + kernel.error().message);
+    settings.gp.kernel = *kernel;
+    settings.gp.log_targets = !a->gp_linear;
+    settings.gp.restarts = a->restarts;
+    if (auto valid = settings.validate(); !valid) throw CommandError(valid.error().message);
+
+    auto campaign = read_campaign(a->campaign);
+    if (!campaign) throw CommandError(campaign.error().message);
+    auto samples = samples_from_campaign(*campaign, a->use_ground_truth);
+    if (!samples) throw CommandError(a->campaign + ": " + samples.error().message);
+    auto built = PostureMap::build(std::move(*samples), settings, terminal_progress_bar("map"));
+    if (!built) throw CommandError(a->campaign + ": " + built.error().message);
+    if (auto written = write_map(a->out, *built, a->campaign); !written) {
+      throw CommandError(written.error().message);
+    }
+    nlohmann::json summary = {{"map", a->out},
+                              {"campaign", a->campaign},
+                              {"method", to_string(settings.method)},
+                              {"samples", built->samples().size()},
+                              {"modes_x", built->modes_in(0)},
+                              {"modes_y", built->modes_in(1)},
+                              {"far_distance_deg", built->far_distance_rad() / kRadPerDeg},
+                              {"source", a->use_ground_truth ? "ground_truth" : "identified"}};
+    if (settings.method == MapMethod::kGaussianProcess) {
+      nlohmann::json fits = nlohmann::json::array();
+      for (const auto& m : built->gp_models()) {
+        const auto& h = m.gp.hyperparameters();
+        fits.push_back({{"direction", kDirectionName[m.direction]},
+                        {"mode", m.mode},
+                        {"parameter", to_string(m.parameter)},
+                        {"converged", m.summary.converged},
+                        {"negative_log_likelihood", m.summary.negative_log_likelihood},
+                        {"length_scale_rad", h.length_scale},
+                        {"signal_std", h.signal_std},
+                        {"noise_std", h.noise_std}});
+      }
+      summary["gp"] = fits;
+    }
+    write_output("", summary.dump(2));
+  });
+}
+
+void setup_predict(CLI::App& map) {
+  auto path = std::make_shared<std::string>();
+  auto q_text = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto* cmd = map.add_subcommand("predict", "Modal parameters at a joint configuration");
+  cmd->add_option("--map", *path, "Map file (.h5)")->required();
+  cmd->add_option("--q-deg", *q_text, "q1,...,q6 in degrees")->required();
+  cmd->add_option("--out", *out, "Write the JSON here instead of standard output");
+  cmd->callback([path, q_text, out] {
+    const auto q_deg = parse_list(*q_text, "--q-deg", kJoints);
+    const PostureMap map = load_map(*path);
+    JointVector q;
+    for (int j = 0; j < kJoints; ++j) q[j] = q_deg[j] * kRadPerDeg;
+    const MapPrediction p = map.predict(q);
+    const bool gp = map.settings().method == MapMethod::kGaussianProcess;
+    nlohmann::json modes;
+    for (int d = 0; d < 2; ++d) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& pm : p.modes[d]) list.push_back(mode_json(pm, gp));
+      modes[kDirectionName[d]] = list;
+    }
+    const auto& nearest = map.samples()[p.nearest_sample];
+    nlohmann::json j = {{"map", *path},
+                        {"method", to_string(map.settings().method)},
+                        {"q_deg", q_deg},
+                        {"modes", modes},
+                        {"nearest_sample",
+                         {{"index", p.nearest_sample},
+                          {"posture_index", nearest.posture_index},
+                          {"distance_deg", p.nearest_distance_rad / kRadPerDeg},
+                          {"distance_rad", p.nearest_distance_rad}}},
+                        {"far_distance_deg", map.far_distance_rad() / kRadPerDeg},
+                        {"far", p.far},
+                        {"warnings", p.warnings}};
+    if (gp) j["max_relative_std"] = p.max_relative_std;
+    for (const auto& w : p.warnings) std::cerr << "redmill: warning: " << w << '\n';
+    write_output(*out, j.dump(2));
+  });
+}
+
+void setup_validate(CLI::App& map) {
+  struct Args {
+    std::string path, out, method;
+    int folds = 0;
+    unsigned seed = 1;
+    bool no_refit = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = map.add_subcommand(
+      "validate", "Leave-one-out (or k-fold) cross-validation errors per parameter and direction");
+  cmd->add_option("--map", a->path, "Map file (.h5)")->required();
+  cmd->add_option("--folds", a->folds, "0 = leave-one-out; else k-fold")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Fold assignment seed (k-fold)")->capture_default_str();
+  cmd->add_option("--method", a->method,
+                  "Cross-validate this method (idw|gp) on the map's samples instead of its own");
+  cmd->add_flag("--no-refit", a->no_refit,
+                "GP: keep the map's hyperparameters in every fold (faster, optimistic)");
+  cmd->add_option("--out", a->out, "Write the JSON here instead of standard output");
+  cmd->callback([a] {
+    const PostureMap map = load_map(a->path);
+    MapSettings settings = map.settings();
+    if (!a->method.empty()) {
+      auto method = parse_map_method(a->method);
+      if (!method) throw CommandError("--method: " + method.error().message);
+      settings.method = *method;
+    }
+    CrossValidationOptions options;
+    options.folds = a->folds;
+    options.seed = a->seed;
+    options.refit_hyperparameters = !a->no_refit;
+    auto cv = cross_validate(map.samples(), settings, options, terminal_progress_bar("validate"));
+    if (!cv) throw CommandError(a->path + ": " + cv.error().message);
+    nlohmann::json errors = nlohmann::json::array();
+    for (const auto& e : cv->errors) {
+      errors.push_back({{"direction", kDirectionName[e.direction]},
+                        {"mode", e.mode},
+                        {"parameter", to_string(e.parameter)},
+                        {"rms_relative", e.rms_relative},
+                        {"max_relative", e.max_relative},
+                        {"worst_sample", e.worst_sample},
+                        {"worst_posture_index", map.samples()[e.worst_sample].posture_index}});
+    }
+    nlohmann::json j = {{"map", a->path},
+                        {"method", to_string(cv->method)},
+                        {"scheme", cv->folds == cv->samples ? "leave-one-out" : "k-fold"},
+                        {"folds", cv->folds},
+                        {"samples", cv->samples},
+                        {"refit_hyperparameters", options.refit_hyperparameters},
+                        {"errors", errors}};
+    write_output(a->out, j.dump(2));
+  });
+}
+
+// The paper's Fig. 6: predicted modal stiffness against gamma at one CL point. Kinematics are the
+// tool's business (idw/ knows nothing of robots): for each gamma the TCP frame is
+// R = Rx(alpha) Ry(beta) Rz(gamma) with the tool axis (I, J, K) = (sin b, -sin a cos b, cos a cos
+// b) (DESIGN.md Eqs. 1-2) at the point, in the robot's workpiece frame; the IK branch starts at the
+// in-limit, non-singular solution nearest (map metric) to the map's samples and is then tracked to
+// the nearest solution from one gamma to the next.
+void setup_gamma_plot(CLI::App& map) {
+  struct Args {
+    std::string path, robot, point, axis = "0,0,1", out, plot;
+    double gamma_min_deg = -45.0, gamma_max_deg = 45.0, gamma_step_deg = 1.0;
+    int mode = 0;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = map.add_subcommand(
+      "gamma-plot", "Predicted modal stiffness (and GP band) against gamma at a CL point");
+  cmd->add_option("--map", a->path, "Map file (.h5)")->required();
+  cmd->add_option("--robot", a->robot, "Robot TOML or URDF (with the tool)")->required();
+  cmd->add_option("--point-mm", a->point, "x,y,z of the CL point in the workpiece frame, mm")
+      ->required();
+  cmd->add_option("--axis", a->axis, "Tool axis I,J,K (unit vector)")->capture_default_str();
+  cmd->add_option("--gamma-min-deg", a->gamma_min_deg, "Smallest gamma")->capture_default_str();
+  cmd->add_option("--gamma-max-deg", a->gamma_max_deg, "Largest gamma")->capture_default_str();
+  cmd->add_option("--gamma-step-deg", a->gamma_step_deg, "gamma step")->capture_default_str();
+  cmd->add_option("--mode", a->mode, "Mode index (per direction) to plot")->capture_default_str();
+  cmd->add_option("--out", a->out, "CSV to write (standard output when absent)");
+  cmd->add_option("--plot", a->plot, "Plot file (.svg or .png, needs gnuplot)");
+  cmd->callback([a] {
+    const PostureMap map = load_map(a->path);
+    auto robot = robot::read_robot(a->robot);
+    if (!robot) throw CommandError(robot.error().message);
+    const auto p_mm = parse_list(a->point, "--point-mm", 3);
+    const auto axis = parse_list(a->axis, "--axis", 3);
+    const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    if (!(std::abs(norm - 1.0) < 1e-3)) {
+      throw CommandError("--axis '" + a->axis + "': not a unit vector (norm " +
+                         std::to_string(norm) + ")");
+    }
+    if (!(a->gamma_step_deg > 0.0) || !(a->gamma_max_deg >= a->gamma_min_deg)) {
+      throw CommandError("--gamma-step-deg must be > 0 and --gamma-max-deg >= --gamma-min-deg");
+    }
+    if (a->mode < 0 || a->mode >= std::min(map.modes_in(0), map.modes_in(1))) {
+      throw CommandError("--mode " + std::to_string(a->mode) + ": the map has " +
+                         std::to_string(map.modes_in(0)) + " x and " +
+                         std::to_string(map.modes_in(1)) + " y modes");
+    }
+    const double beta = std::asin(std::clamp(axis[0] / norm, -1.0, 1.0));
+    const double alpha = std::atan2(-axis[1], axis[2]);
+    const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(beta, Eigen::Vector3d::UnitY()))
+                                     .toRotationMatrix();
+    const bool gp = map.settings().method == MapMethod::kGaussianProcess;
+    const JointMetric& metric = map.settings().idw.metric;
+    auto to_joint = [](const robot::JointVector& q) {
+      JointVector v;
+      for (int j = 0; j < kJoints; ++j) v[j] = q[j];
+      return v;
+    };
+
+    std::ostringstream csv;
+    csv << "gamma_deg,feasible,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,fx_hz,kx_n_per_m,"
+           "kx_std_n_per_m,fy_hz,ky_n_per_m,ky_std_n_per_m,nearest_sample_distance_deg,far\n";
+    const int steps = static_cast<int>(
+        std::floor((a->gamma_max_deg - a->gamma_min_deg) / a->gamma_step_deg + 1e-9));
+    bool have_previous = false;
+    robot::JointVector previous = robot::JointVector::Zero();
+    int feasible = 0, far = 0;
+    for (int i = 0; i <= steps; ++i) {
+      const double gamma_deg = a->gamma_min_deg + i * a->gamma_step_deg;
+      Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+      target.linear() =
+          tilt *
+          Eigen::AngleAxisd(gamma_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      target.translation() = Eigen::Vector3d(p_mm[0], p_mm[1], p_mm[2]) / 1000.0;
+      robot::IkOptions options;
+      options.keep_out_of_limits = false;
+      options.jacobian_measures = false;
+      const auto ik = robot::inverse_kinematics(*robot, robot->workpiece * target, options);
+      const robot::IkSolution* best = nullptr;
+      double best_score = std::numeric_limits<double>::infinity();
+      for (const auto& s : ik.solutions) {
+        if (!s.in_limits || s.singular) continue;
+        double score = 0.0;
+        if (have_previous) {
+          score = (s.q - previous).cwiseAbs().maxCoeff();
+        } else {
+          score = std::numeric_limits<double>::infinity();
+          for (const auto& sample : map.samples()) {
+            score = std::min(score, joint_distance(to_joint(s.q), sample.q_rad, metric));
+          }
+        }
+        if (score < best_score) {
+          best_score = score;
+          best = &s;
+        }
+      }
+      csv << gamma_deg << ',';
+      if (!best) {
+        csv << "false,,,,,,,,,,,,,,\n";
+        continue;
+      }
+      ++feasible;
+      previous = best->q;
+      have_previous = true;
+      const MapPrediction pred = map.predict(to_joint(best->q));
+      if (pred.far) ++far;
+      csv << "true";
+      for (int j = 0; j < kJoints; ++j) csv << ',' << best->q[j] / kRadPerDeg;
+      for (int d = 0; d < 2; ++d) {
+        const PredictedMode& pm = pred.modes[d][a->mode];
+        csv << ',' << pm.mode.natural_frequency_hz << ',' << pm.mode.stiffness_n_per_m << ','
+            << (gp ? pm.stiffness_std_n_per_m : 0.0);
+      }
+      csv << ',' << pred.nearest_distance_rad / kRadPerDeg << ',' << (pred.far ? "true" : "false")
+          << '\n';
+    }
+    if (feasible == 0) {
+      throw CommandError("--point-mm '" + a->point +
+                         "': no in-limit, non-singular IK solution at any gamma");
+    }
+    if (far > 0) {
+      std::cerr << "redmill: warning: " << far << " of " << feasible
+                << " postures along gamma are beyond the map's far distance ("
+                << map.far_distance_rad() / kRadPerDeg << " deg) from every sample\n";
+    }
+    write_output(a->out, csv.str());
+    if (a->plot.empty()) return;
+    const bool png = a->plot.size() > 4 && a->plot.substr(a->plot.size() - 4) == ".png";
+    const std::filesystem::path data =
+        std::filesystem::temp_directory_path() /
+        ("redmill-gamma-" + std::to_string(static_cast<long>(::getpid())) + ".csv");
+    {
+      std::ofstream file(data);
+      file << csv.str();
+    }
+    auto written =
+        write_atomically(a->plot, [&](const std::filesystem::path& temporary) -> Expected<void> {
+          const std::filesystem::path script = data.string() + ".gp";
+          std::ofstream gpl(script);
+          gpl << (png ? "set terminal pngcairo size 900,560\n" : "set terminal svg size 900,560\n")
+              << "set output '" << temporary.string() << "'\n"
+              << "set datafile separator ','\nset key top left\nset grid\n"
+              << "set xlabel 'redundant angle gamma (deg)'\n"
+              << "set ylabel 'modal stiffness (N/um)'\n"
+              << "set title 'Predicted modal stiffness at CL point (" << a->point << ") mm, "
+              << to_string(map.settings().method) << " map'\n";
+          const std::string f = "'" + data.string() + "'";
+          gpl << "plot ";
+          if (gp) {
+            gpl << f << " every ::1 using 1:(($10-2*$11)/1e6):(($10+2*$11)/1e6) with filledcurves "
+                << "fs transparent solid 0.25 lc rgb '#1f77b4' title 'k_x +- 2 sd', " << f
+                << " every ::1 using 1:(($13-2*$14)/1e6):(($13+2*$14)/1e6) with filledcurves "
+                << "fs transparent solid 0.25 lc rgb '#d62728' title 'k_y +- 2 sd', ";
+          }
+          gpl << f << " every ::1 using 1:($10/1e6) with lines lw 2 lc rgb '#1f77b4' title 'k_x', "
+              << f << " every ::1 using 1:($13/1e6) with lines lw 2 lc rgb '#d62728' title 'k_y'\n";
+          gpl.close();
+          const std::string command = "gnuplot '" + script.string() + "' 1>&2";
+          const int status = std::system(command.c_str());
+          std::filesystem::remove(script);
+          if (status != 0) return fail(a->plot + ": gnuplot failed (is it installed?)");
+          return {};
+        });
+    std::filesystem::remove(data);
+    if (!written) throw CommandError(written.error().message);
+  });
+}
+
+void setup(CLI::App& root) {
+  auto* map = root.add_subcommand("map", "Posture modal map: build, predict, validate");
+  map->require_subcommand(1);
+  setup_build(*map);
+  setup_predict(*map);
+  setup_validate(*map);
+  setup_gamma_plot(*map);
+}
+
+const bool registered = register_command("map", setup);
+
+}  // namespace
+}  // namespace redmill::cli
