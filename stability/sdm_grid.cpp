@@ -85,7 +85,9 @@ int StepGrid::cutting_steps() const {
 int automatic_cutting_steps(const MillingJob& job, const SdmOptions& options,
                             double cutting_time_s) {
   const double wanted = options.steps_per_mode_period * highest_frequency_hz(job) * cutting_time_s;
-  return std::max(options.min_cutting_steps, int(std::ceil(wanted)));
+  // Capped so that absurd inputs (a mode at 1e9 Hz) cannot overflow or exhaust memory.
+  constexpr double kMaxSteps = 20000.0;
+  return std::max(options.min_cutting_steps, int(std::ceil(std::min(wanted, kMaxSteps))));
 }
 
 void build_step_grid(const MillingJob& job, const SdmOptions& options, StepGrid& grid) {

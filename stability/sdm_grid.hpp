@@ -35,7 +35,8 @@ struct StepGrid {
 };
 
 // Cutting steps the automatic mode spends: max(min_cutting_steps,
-// ceil(steps_per_mode_period * f_max * cutting time)), f_max the highest natural frequency.
+// ceil(steps_per_mode_period * f_max * cutting time)), f_max the highest natural frequency
+// (the second term capped at 20000).
 int automatic_cutting_steps(const MillingJob& job, const SdmOptions& options,
                             double cutting_time_s);
 
