@@ -1,0 +1,457 @@
+// `redmill dri --job J.toml [--out DRI.json] [--profile PROFILE.csv] [--plot P.svg|.png]`: the
+// forced response of a cut, its machined walls, surface location errors, roughness and the
+// dynamic response index, with the spectral radius of the semi-discretization map.
+//
+// Besides the stability-job tables the job may hold
+//   [dri]     definition = "peak-to-valley" | "literal", revolutions, points_per_feed,
+//             samples_per_tooth_period, cutoff_mm, sections
+//   [runout]  radius_offsets_um = [..per tooth..], eccentricity_um, phase_deg
+// and the tool-tip FRFs may come from FRF.csv files (--frf-x, --frf-y) instead of the modes.
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "modal/atomic_write.hpp"
+#include "modal/record_io.hpp"
+#include "stability/dynamic_response_index.hpp"
+#include "stability/sdm.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/milling_job.hpp"
+#include "tools/terminal.hpp"
+
+namespace redmill::cli {
+namespace {
+
+using stability::DriDefinition;
+
+struct DriArgs {
+  std::string job;
+  std::string out;
+  std::string profile;
+  std::string plot;
+  std::string definition;
+  int revolutions = 0;
+  std::string frf_x;
+  std::string frf_y;
+  std::string runout_um;
+  double eccentricity_um = std::nan("");
+  double runout_phase_deg = std::nan("");
+};
+
+template <class T>
+Expected<std::optional<T>> optional_value(const toml::table& table, const std::string& prefix,
+                                          const char* key) {
+  const toml::node* node = table.get(key);
+  if (!node) return std::optional<T>{};
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (auto v = node->value<std::string>()) return std::optional<T>(*v);
+    return fail(prefix + key + ": must be a string");
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (auto v = node->value<int64_t>()) return std::optional<T>(static_cast<int>(*v));
+    return fail(prefix + key + ": must be an integer");
+  } else {
+    if (auto v = node->value<double>()) return std::optional<T>(*v);
+    return fail(prefix + key + ": must be a number");
+  }
+}
+
+Expected<void> read_dri_table(const toml::table& root, stability::DynamicResponseOptions& o) {
+  const toml::table* t = root["dri"].as_table();
+  if (!t) {
+    if (root.contains("dri")) return fail("dri: must be a table");
+    return {};
+  }
+  static const char* const kKeys[] = {"definition",      "revolutions",
+                                      "points_per_feed", "samples_per_tooth_period",
+                                      "cutoff_mm",       "sections"};
+  for (const auto& [key, node] : *t) {
+    const std::string name(key.str());
+    if (std::find_if(std::begin(kKeys), std::end(kKeys),
+                     [&](const char* k) { return name == k; }) == std::end(kKeys)) {
+      return fail("dri." + name + ": unknown key");
+    }
+  }
+  auto definition = optional_value<std::string>(*t, "dri.", "definition");
+  if (!definition) return tl::unexpected(definition.error());
+  if (*definition) {
+    if (**definition == "peak-to-valley") {
+      o.definition = DriDefinition::kPeakToValley;
+    } else if (**definition == "literal") {
+      o.definition = DriDefinition::kLiteral;
+    } else {
+      return fail("dri.definition = \"" + **definition +
+                  "\": must be \"peak-to-valley\" or \"literal\"");
+    }
+  }
+  auto ints = [&](const char* key, int& target) -> Expected<void> {
+    auto v = optional_value<int>(*t, "dri.", key);
+    if (!v) return tl::unexpected(v.error());
+    if (*v) target = **v;
+    return {};
+  };
+  if (auto ok = ints("revolutions", o.surface.revolutions); !ok) return ok;
+  if (auto ok = ints("points_per_feed", o.surface.points_per_feed); !ok) return ok;
+  if (auto ok = ints("samples_per_tooth_period", o.forced.samples_per_tooth_period); !ok) return ok;
+  if (auto ok = ints("sections", o.roughness.sections); !ok) return ok;
+  auto cutoff = optional_value<double>(*t, "dri.", "cutoff_mm");
+  if (!cutoff) return tl::unexpected(cutoff.error());
+  if (*cutoff) o.roughness.cutoff_m = **cutoff * 1e-3;
+  return {};
+}
+
+Expected<void> read_runout_table(const toml::table& root, stability::Runout& r) {
+  const toml::table* t = root["runout"].as_table();
+  if (!t) {
+    if (root.contains("runout")) return fail("runout: must be a table");
+    return {};
+  }
+  for (const auto& [key, node] : *t) {
+    const std::string name(key.str());
+    if (name != "radius_offsets_um" && name != "eccentricity_um" && name != "phase_deg") {
+      return fail("runout." + name + ": unknown key");
+    }
+  }
+  if (const toml::node* node = t->get("radius_offsets_um")) {
+    const toml::array* a = node->as_array();
+    if (!a) return fail("runout.radius_offsets_um: must be an array of numbers");
+    for (const auto& v : *a) {
+      auto d = v.value<double>();
+      if (!d) return fail("runout.radius_offsets_um: must be an array of numbers");
+      r.radius_offsets_m.push_back(*d * 1e-6);
+    }
+  }
+  auto e = optional_value<double>(*t, "runout.", "eccentricity_um");
+  if (!e) return tl::unexpected(e.error());
+  if (*e) r.eccentricity_m = **e * 1e-6;
+  auto p = optional_value<double>(*t, "runout.", "phase_deg");
+  if (!p) return tl::unexpected(p.error());
+  if (*p) r.phase_rad = **p * std::numbers::pi / 180.0;
+  return {};
+}
+
+std::vector<double> parse_list(const std::string& text, const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CommandError(flag + " " + text + ": \"" + item + "\" is not a number");
+    }
+  }
+  return values;
+}
+
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+std::string profile_csv(const stability::MachinedWalls& walls) {
+  std::string text = "wall,x_mm,height_um\n";
+  for (const auto* wall : {&walls.up, &walls.down}) {
+    if (!wall->machined) continue;
+    const char* name = wall == &walls.up ? "up" : "down";
+    for (std::size_t i = 0; i < wall->x_m.size(); ++i) {
+      text += fmt::format("{},{:.9g},{:.9g}\n", name, wall->x_m[i] * 1e3, wall->height_m[i] * 1e6);
+    }
+  }
+  return text;
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// Gnuplot data: per machined wall, the tooth arcs near it and the envelope (profile), heights in
+// um over feed position in mm; then the tool-tip vibration over the profile's revolutions.
+std::string plot_data(const stability::MillingJob& job, const stability::DynamicResponseOptions& o,
+                      const stability::DynamicResponseWorkspace& ws, int& blocks) {
+  std::string text;
+  blocks = 0;
+  const int n = job.tool.teeth;
+  const double radius = 0.5 * job.tool.diameter_m;
+  const double fz = job.cut.feed_per_tooth_m;
+  const double period = ws.steady.tooth_period_s;
+  const double omega = 2.0 * std::numbers::pi * job.cut.spindle_rpm / 60.0;
+  const auto offsets = stability::tooth_radius_offsets(o.forced.runout, n);
+  const double length = ws.walls.evaluation_length_m;
+  for (int w = 0; w < 2; ++w) {
+    const auto& wall = w == 0 ? ws.walls.up : ws.walls.down;
+    if (!wall.machined) continue;
+    const double phi_gen = w == 0 ? 0.0 : std::numbers::pi;
+    const double theta_max = std::asin(std::min(1.0, 1.5 * n * fz / radius));
+    for (int q = -3 * n; q <= (o.surface.revolutions + 3) * n; ++q) {
+      const double tq = phi_gen / omega + q * period;
+      const int tooth = ((-q) % n + n) % n;
+      for (int i = 0; i <= 80; ++i) {
+        const double theta = theta_max * (2.0 * i / 80 - 1.0);
+        const Eigen::Vector2d p =
+            stability::tooth_position(job, ws.steady, offsets, tooth, tq + theta / omega);
+        const double x = p.x() - wall.x_origin_m;
+        const double z = w == 0 ? radius - p.y() : p.y() + radius;
+        text += fmt::format("{:.9g} {:.9g}\n", x * 1e3, z * 1e6);
+      }
+      text += "\n";
+    }
+    text += "\n";
+    for (std::size_t i = 0; i < wall.x_m.size(); ++i) {
+      text += fmt::format("{:.9g} {:.9g}\n", wall.x_m[i] * 1e3, wall.height_m[i] * 1e6);
+    }
+    text += "\n\n";
+    blocks += 2;
+  }
+  const int samples = 400;
+  const double span = length / fz * period;
+  for (int i = 0; i <= samples; ++i) {
+    const double t = span * i / samples;
+    const Eigen::Vector2d x = ws.steady.displacement_at(t);
+    text += fmt::format("{:.9g} {:.9g} {:.9g}\n", t * 1e3, x.y() * 1e6, x.x() * 1e6);
+  }
+  return text;
+}
+
+void plot(const std::string& image, const std::string& title, const stability::MillingJob& job,
+          const stability::DynamicResponseOptions& o,
+          const stability::DynamicResponseWorkspace& ws) {
+  const std::string ext = std::filesystem::path(image).extension().string();
+  std::string terminal;
+  if (ext == ".svg") {
+    terminal = "svg size 900,900 dynamic";
+  } else if (ext == ".png") {
+    terminal = "png size 900,900";
+  } else {
+    throw CommandError("--plot " + image + ": the extension must be .svg or .png");
+  }
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0) {
+    throw CommandError("--plot " + image + ": gnuplot is not installed");
+  }
+  int blocks = 0;
+  const std::string data = plot_data(job, o, ws, blocks);
+  const double length_mm = ws.walls.evaluation_length_m * 1e3;
+  auto written = write_atomically(image, [&](const std::filesystem::path& tmp) -> Expected<void> {
+    const std::filesystem::path data_path = tmp.string() + ".dat";
+    const std::filesystem::path script = tmp.string() + ".gp";
+    std::string gp = fmt::format(
+        "set terminal {}\nset output {}\nset multiplot layout {},1 title {} noenhanced\n"
+        "set grid\nset key outside right\n",
+        terminal, quoted(tmp.string()), blocks / 2 + 1, quoted(title));
+    int index = 0;
+    for (int w = 0; w < 2; ++w) {
+      const auto& wall = w == 0 ? ws.walls.up : ws.walls.down;
+      if (!wall.machined) continue;
+      double lo = 1e300, hi = -1e300;
+      for (double z : wall.height_m) {
+        lo = std::min(lo, z * 1e6);
+        hi = std::max(hi, z * 1e6);
+      }
+      const double pad = std::max(0.5 * (hi - lo), 1e-4);
+      gp += fmt::format(
+          "set title '{} wall: tooth paths and machined profile'\nset xlabel 'feed position (mm)'\n"
+          "set ylabel 'height above nominal wall (um)'\nset xrange [0:{:.9g}]\n"
+          "set yrange [{:.9g}:{:.9g}]\n"
+          "plot {} index {} using 1:2 with lines lc rgb '#aaaaaa' title 'tooth paths', "
+          "'' index {} using 1:2 with lines lw 2 lc rgb '#c00000' title 'wall'\n",
+          w == 0 ? "up-milling" : "down-milling", length_mm, lo - pad, hi + pad,
+          quoted(data_path.string()), index, index + 1);
+      index += 2;
+    }
+    gp += fmt::format(
+        "set title 'tool-tip vibration (steady state)'\nset xlabel 'time (ms)'\n"
+        "set ylabel 'displacement (um)'\nset autoscale\n"
+        "plot {} index {} using 1:2 with lines lw 2 title 'y (normal)', '' index {} using 1:3 "
+        "with lines title 'x (feed)'\nunset multiplot\n",
+        quoted(data_path.string()), index, index);
+    for (const auto& [path, content] : {std::pair{data_path, data}, std::pair{script, gp}}) {
+      std::FILE* f = std::fopen(path.c_str(), "w");
+      if (!f) return fail(path.string() + ": cannot write the plot data");
+      std::fputs(content.c_str(), f);
+      std::fclose(f);
+    }
+    const int rc = std::system(("gnuplot " + quoted(script.string()) + " 2>&1").c_str());
+    std::filesystem::remove(script);
+    std::filesystem::remove(data_path);
+    if (rc != 0) return fail(image + ": gnuplot failed (exit " + std::to_string(rc) + ")");
+    return {};
+  });
+  if (!written) throw CommandError(written.error().message);
+}
+
+nlohmann::json wall_json(bool machined, const stability::Roughness& r, double sle_um) {
+  if (!machined) return {{"machined", false}};
+  return {{"machined", true},
+          {"sle_um", sle_um},
+          {"ra_um", r.ra_m * 1e6},
+          {"rq_um", r.rq_m * 1e6},
+          {"rz_um", r.rz_m * 1e6},
+          {"rt_um", r.rt_m * 1e6},
+          {"rp_um", r.rp_m * 1e6},
+          {"rv_um", r.rv_m * 1e6},
+          {"evaluation_length_mm", r.evaluation_length_m * 1e3},
+          {"mean_line", r.gaussian_mean_line ? "gaussian" : "least-squares"}};
+}
+
+void run(const DriArgs& a) {
+  toml::table root;
+  try {
+    root = toml::parse_file(a.job);
+  } catch (const toml::parse_error& e) {
+    throw CommandError(
+        fmt::format("{}: line {}: {}", a.job, e.source().begin.line, std::string(e.description())));
+  }
+  MillingJobReadOptions read_options;
+  read_options.extra_top_level = {"dri", "runout"};
+  auto job = parse_milling_job(root, a.job, read_options);
+  if (!job) throw CommandError(job.error().message);
+
+  stability::DynamicResponseOptions options;
+  if (auto ok = read_dri_table(root, options); !ok) {
+    throw CommandError(a.job + ": " + ok.error().message);
+  }
+  if (auto ok = read_runout_table(root, options.forced.runout); !ok) {
+    throw CommandError(a.job + ": " + ok.error().message);
+  }
+  if (!a.definition.empty()) {
+    if (a.definition == "peak-to-valley") {
+      options.definition = DriDefinition::kPeakToValley;
+    } else if (a.definition == "literal") {
+      options.definition = DriDefinition::kLiteral;
+    } else {
+      throw CommandError("--dri-definition " + a.definition +
+                         ": must be peak-to-valley or literal");
+    }
+  }
+  if (a.revolutions != 0) options.surface.revolutions = a.revolutions;
+  if (!a.runout_um.empty()) {
+    options.forced.runout.radius_offsets_m.clear();
+    for (double v : parse_list(a.runout_um, "--runout-um")) {
+      options.forced.runout.radius_offsets_m.push_back(v * 1e-6);
+    }
+  }
+  if (std::isfinite(a.eccentricity_um))
+    options.forced.runout.eccentricity_m = a.eccentricity_um * 1e-6;
+  if (std::isfinite(a.runout_phase_deg)) {
+    options.forced.runout.phase_rad = a.runout_phase_deg * std::numbers::pi / 180.0;
+  }
+
+  stability::DynamicResponseWorkspace workspace;
+  Expected<stability::DynamicResponseSummary> summary;
+  const bool sampled = !a.frf_x.empty() || !a.frf_y.empty();
+  if (sampled) {
+    stability::SampledToolTipFrf frf;
+    for (const auto& [path, target] : {std::pair{a.frf_x, &frf.xx}, std::pair{a.frf_y, &frf.yy}}) {
+      if (path.empty()) continue;
+      auto read = read_frf_csv(path, FrfForm::kReceptance);
+      if (!read) throw CommandError(read.error().message);
+      *target = *read;
+    }
+    summary = stability::dynamic_response(job->job, frf, options, workspace);
+  } else {
+    summary = stability::dynamic_response(job->job, options, workspace);
+  }
+  if (!summary) throw CommandError(a.job + ": " + summary.error().message);
+  const auto& s = *summary;
+
+  nlohmann::json stability_json = nullptr;
+  double spectral_radius = std::nan("");
+  bool stable = false;
+  if (!job->job.modes.x.empty() || !job->job.modes.y.empty()) {
+    stability::SdmOptions sdm = job->sdm;
+    if (!job->has_sdm) {  // as `redmill stability` does for a single point
+      sdm.steps_per_mode_period *= 4.0;
+      sdm.min_cutting_steps *= 4;
+    }
+    auto result = stability::sdm_stability(job->job, sdm);
+    if (!result) throw CommandError(a.job + ": " + result.error().message);
+    spectral_radius = result->spectral_radius;
+    stable = result->stable;
+    stability_json = {{"method", result->method()}, {"steps", result->steps}};
+  }
+
+  const double pv_x = workspace.steady.displacement_m.row(0).maxCoeff() -
+                      workspace.steady.displacement_m.row(0).minCoeff();
+  nlohmann::json json = {
+      {"sle_up_um", number_or_null(s.sle_up_um)},
+      {"sle_down_um", number_or_null(s.sle_down_um)},
+      {"dri_um", s.dri_um},
+      {"dri_literal", s.dri_literal},
+      {"dri", s.dri},
+      {"dri_definition", s.definition == DriDefinition::kLiteral ? "literal" : "peak-to-valley"},
+      {"ra_um", s.ra_um},
+      {"rq_um", s.rq_um},
+      {"rz_um", s.rz_um},
+      {"rt_um", s.rt_um},
+      {"spectral_radius", number_or_null(spectral_radius)},
+      {"stable", std::isfinite(spectral_radius) ? nlohmann::json(stable) : nlohmann::json(nullptr)},
+      {"sdm", stability_json},
+      {"walls",
+       {{"up", wall_json(s.up_machined, s.up, s.sle_up_um)},
+        {"down", wall_json(s.down_machined, s.down, s.sle_down_um)}}},
+      {"mean_deflection_um", {{"x", s.mean_deflection_um[0]}, {"y", s.mean_deflection_um[1]}}},
+      {"vibration_peak_to_valley_um", {{"x", pv_x * 1e6}, {"y", s.dri_um}}},
+      {"frf_source", sampled ? "sampled" : "modes"},
+      {"harmonics_dropped", s.harmonics_dropped},
+      {"runout_offsets_um",
+       [&] {
+         nlohmann::json list = nlohmann::json::array();
+         for (double d :
+              stability::tooth_radius_offsets(options.forced.runout, job->job.tool.teeth)) {
+           list.push_back(d * 1e6);
+         }
+         return list;
+       }()},
+      {"spindle_rpm", job->job.cut.spindle_rpm},
+      {"axial_depth_mm", job->job.cut.axial_depth_m * 1e3},
+      {"feed_per_tooth_mm", job->job.cut.feed_per_tooth_m * 1e3},
+  };
+  if (std::isfinite(spectral_radius) && !stable) {
+    json["warning"] =
+        "the cut is unstable (spectral radius >= 1): the forced response describes no real motion";
+  }
+  if (!a.profile.empty()) write_output(a.profile, profile_csv(workspace.walls));
+  if (!a.plot.empty()) plot(a.plot, a.job, job->job, options, workspace);
+  write_output(a.out, json.dump(2));
+}
+
+void setup(CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "dri",
+      "Forced response, machined walls, surface location error, roughness and dynamic response "
+      "index of one cut");
+  auto a = std::make_shared<DriArgs>();
+  cmd->add_option("--job", a->job,
+                  "Stability job (TOML, see INTERFACE.md), with optional [dri] "
+                  "and [runout] tables")
+      ->required();
+  cmd->add_option("--out", a->out, "Write the JSON here instead of standard output");
+  cmd->add_option("--profile", a->profile, "Write the wall profiles (wall,x_mm,height_um)");
+  cmd->add_option("--plot", a->plot, "Draw tooth paths, walls and vibration (.svg or .png)");
+  cmd->add_option("--dri-definition", a->definition,
+                  "Index the `dri` key reports: peak-to-valley (default) or literal");
+  cmd->add_option("--revolutions", a->revolutions, "Spindle revolutions of feed in the profile");
+  cmd->add_option("--frf-x", a->frf_x, "Tool-tip receptance FRF.csv in x (instead of the modes)");
+  cmd->add_option("--frf-y", a->frf_y, "Tool-tip receptance FRF.csv in y (instead of the modes)");
+  cmd->add_option("--runout-um", a->runout_um, "Per-tooth radius offsets, e.g. 0,2.5,-1");
+  cmd->add_option("--eccentricity-um", a->eccentricity_um, "Tool-axis offset (runout)");
+  cmd->add_option("--runout-phase-deg", a->runout_phase_deg,
+                  "Angle of the offset from tooth 1 (runout)");
+  cmd->callback([a] { run(*a); });
+}
+
+const bool registered = register_command("dri", setup);
+
+}  // namespace
+}  // namespace redmill::cli
