@@ -328,7 +328,7 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
     out.far = true;
     std::string text = "posture is " + format_number(out.nearest_distance_rad, "%.3f") + " rad (" +
                        format_number(out.nearest_distance_rad * 180.0 / kPi, "%.1f") +
-                       " deg) from the nearest sample " +
+                       " deg) from the nearest sample, " +
                        sample_name(samples_, out.nearest_sample) +
                        ", beyond the map's far distance " + format_number(far_distance_, "%.3f") +
                        " rad: the prediction is an extrapolation";
