@@ -64,13 +64,12 @@ ArmFrames arm_frames(const OpwParameters& p, const JointVector& t) {
 }
 
 double elbow_distance(const OpwParameters& p, double reach) {
-  const double k = std::hypot(p.a2, p.c3);
+  const double k = std::sqrt(p.a2 * p.a2 + p.c3 * p.c3);
   return std::min(p.c2 + k - reach, reach - std::abs(p.c2 - k));
 }
 
 double wrist_distance(double theta5) {
-  const double a = std::abs(std::remainder(theta5, kPi));
-  return a;
+  return std::abs(theta5 - kPi * std::nearbyint(theta5 / kPi));
 }
 
 std::string fmt_m(double v) {
@@ -83,8 +82,9 @@ std::string fmt_m(double v) {
 }  // namespace
 
 double wrap_angle(double angle) {
-  double a = std::remainder(angle, kTwoPi);  // [-pi, pi]
+  double a = angle - kTwoPi * std::nearbyint(angle / kTwoPi);  // [-pi, pi] up to rounding
   if (a <= -kPi) a += kTwoPi;
+  if (a > kPi) a -= kTwoPi;
   return a;
 }
 
@@ -230,7 +230,7 @@ struct ArmSolve {
 
 ArmSolve solve_arm(const OpwParameters& p, const Eigen::Vector3d& c) {
   ArmSolve out;
-  const double k = std::hypot(p.a2, p.c3);
+  const double k = std::sqrt(p.a2 * p.a2 + p.c3 * p.c3);
   const double psi3 = std::atan2(p.a2, p.c3);
   const double rho2 = c.x() * c.x() + c.y() * c.y() - p.b * p.b;
   if (rho2 < -kReachSlack) {
@@ -288,7 +288,7 @@ void solve_wrist(const ArmBranch& arm, const Eigen::Matrix3d& r, double& t4, dou
   Eigen::Matrix3d r0c;
   r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
   const Eigen::Matrix3d m = r0c.transpose() * r;  // = Rz(t4) Ry(t5) Rz(t6)
-  const double sin5 = std::hypot(m(0, 2), m(1, 2));
+  const double sin5 = std::sqrt(m(0, 2) * m(0, 2) + m(1, 2) * m(1, 2));
   t5 = std::atan2(sin5, m(2, 2));
   t4 = sin5 > 1e-12 ? std::atan2(m(1, 2), m(0, 2)) : 0.0;
   // t6 from N = (Rz(t4) Ry(t5))^T M = Rz(t6), consistent with t4, t5 even near t5 = 0.
