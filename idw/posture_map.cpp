@@ -269,8 +269,6 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
     w = idw_weights(q_, q, settings_.idw);
     out.nearest_distance_rad = w.nearest_distance;
     out.nearest_sample = w.nearest_sample;
-    if (settings_.idw.neighbours > 0) {  // the k-subset's nearest is the global nearest
-    }
   } else {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t s = 0; s < q_.size(); ++s) {
