@@ -162,6 +162,43 @@ TEST_F(SweepFixture, UnreachablePointIsInfeasibleNotAnError) {
   EXPECT_EQ(sweep->followed.missing, 91);
 }
 
+TEST_F(SweepFixture, AptPathInAWorkpieceFrameIsSolvedContinuously) {
+  // A short 5-axis line in a workpiece frame 100 mm along base x and 50 mm up: the same TCP
+  // poses as the base-frame points, so the joints must agree.
+  std::ostringstream apt;
+  apt << "UNITS/MM\nMULTAX\n";
+  for (int n = 0; n <= 20; ++n) {
+    const double tilt = 0.004 * n;  // rad, about y
+    apt << "GOTO/" << 850.0 + 5.0 * n << "," << -50.0 + 5.0 * n << ",500.0," << std::sin(tilt)
+        << ",0.0," << std::cos(tilt) << "\n";
+  }
+  auto path = parse_apt(apt.str(), "line.cl");
+  ASSERT_TRUE(path) << path.error().message;
+  ASSERT_EQ(path->points.size(), 21u);
+  Robot shifted = robot;
+  shifted.workpiece.translation() = Eigen::Vector3d(0.1, 0.0, 0.05);
+  std::vector<IkResult> steps, shifted_steps;
+  for (const ClPoint& p : path->points) {
+    ClPoint local = p;
+    local.position -= shifted.workpiece.translation();
+    steps.push_back(solve_cl_point(robot, p, 10 * kDeg));
+    shifted_steps.push_back(solve_cl_point(shifted, local, 10 * kDeg));
+  }
+  const FollowedPath a = follow_by_continuity(steps);
+  const FollowedPath b = follow_by_continuity(shifted_steps);
+  ASSERT_TRUE(a.continuous());
+  ASSERT_TRUE(b.continuous());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_LT((a.q[i] - b.q[i]).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((forward_kinematics(robot, a.q[i]).matrix() -
+               tcp_pose(robot, path->points[i], 10 * kDeg).matrix())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-9);
+  }
+  EXPECT_LT(a.max_step_rad, 5 * kDeg);
+}
+
 TEST(AptCldata, ParsesGotoUnitsContinuationCommentsFeedAndRapid) {
   const std::string text =
       "$$ a comment line\n"
