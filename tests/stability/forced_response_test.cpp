@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "stability/forced_response_sdm.hpp"
+#include "stability/sdm.hpp"
 #include "stability/time_domain.hpp"
 
 namespace redmill::stability {
@@ -196,6 +197,26 @@ TEST(TimeDomain, StableRunFromRestConvergesToSteadyState) {
   }
   const double scale = ss->displacement_m.cwiseAbs().maxCoeff();
   EXPECT_LT(worst, 1e-6 * scale) << "scale " << scale;
+}
+
+// The per-period growth of the deviation from periodicity in the time domain is the Floquet
+// spectral radius of issue 5's semi-discretization, on both sides of the stability limit.
+TEST(TimeDomain, GrowthPerPeriodMatchesSdmSpectralRadius) {
+  MillingJob job = paper_slot();
+  for (double depth : {1.0e-3, 1.5e-3}) {
+    job.cut.axial_depth_m = depth;
+    SdmOptions sdm;
+    sdm.steps = 200;
+    auto rho = sdm_stability(job, sdm);
+    ASSERT_TRUE(rho) << rho.error().message;
+    TimeDomainOptions options;
+    options.tooth_periods = 80;
+    options.growth_window = 20;
+    auto run = simulate_regenerative(job, options);
+    ASSERT_TRUE(run);
+    EXPECT_NEAR(run->growth_per_period, rho->spectral_radius, 0.01 * rho->spectral_radius) << depth;
+    EXPECT_EQ(run->grows, !rho->stable) << depth;
+  }
 }
 
 TEST(TimeDomain, UnstableCutGrows) {
