@@ -25,9 +25,9 @@ const char* to_string(HitDefect defect);  // "none", "double_hit", "overload"
 enum class PulseShape { kHalfSine = 0, kHaversine = 1 };
 
 struct ImpactTestOptions {
-  double sample_rate_hz = 5120.0;  // after decimation (what is stored)
-  int samples = 1280;              // per channel and record (0.25 s)
-  int pretrigger_samples = 64;     // the pulse starts within one sample before this index
+  double sample_rate_hz = 8192.0;  // after decimation (what is stored)
+  int samples = 1024;              // per channel and record (0.125 s, 8 Hz bins)
+  int pretrigger_samples = 100;    // the pulse starts within one sample before this index
   int oversampling = 8;            // analog signals are sampled at oversampling * rate first
   // Anti-alias decimation filter: Blackman-windowed sinc with 2 * filter_half_length + 1 taps at
   // the oversampled rate, -6 dB at filter_cutoff * sample_rate_hz. The defaults pass 0..0.37 fs
@@ -38,7 +38,7 @@ struct ImpactTestOptions {
   // Hammer: pulse of width pulse_width_s * (1 +- width_scatter), peak force
   // peak_force_n * (1 +- force_scatter) (uniform scatter).
   PulseShape pulse_shape = PulseShape::kHaversine;
-  double pulse_width_s = 0.4e-3;
+  double pulse_width_s = 0.6e-3;
   double width_scatter = 0.1;
   double peak_force_n = 150.0;
   double force_scatter = 0.2;
@@ -46,9 +46,9 @@ struct ImpactTestOptions {
   // Sensors (the paper's): hammer 0.0814 mV/N, accelerometer 10.16 mV/(m/s^2).
   double force_sensitivity_v_per_n = 0.0814e-3;
   double response_sensitivity_v_per_si = 10.16e-3;
-  // ADC: +-range volts per channel, int16 counts (step = range / 32768), clipped at the rail.
-  double force_range_v = 0.05;
-  double response_range_v = 5.0;
+  // ADC: +-range volts per channel, int16 counts (step = range / 32767), clipped at the rail.
+  double force_range_v = 0.025;   // 307 N
+  double response_range_v = 5.0;  // 492 m/s^2
   // Electronic noise, standard deviation in volts, white within the band.
   double force_noise_v = 4.0e-6;     // ~0.05 N
   double response_noise_v = 0.2e-3;  // ~0.02 m/s^2
@@ -60,8 +60,8 @@ struct ImpactTestOptions {
   double double_hit_delay_max_s = 5.0e-3;
   double double_hit_ratio_min = 0.3;
   double double_hit_ratio_max = 0.6;
-  double overload_force_factor_min = 1.3;
-  double overload_force_factor_max = 1.8;
+  double overload_force_factor_min = 3.0;
+  double overload_force_factor_max = 4.5;
 };
 
 // Checks that the options describe a realisable test; names the field at fault.

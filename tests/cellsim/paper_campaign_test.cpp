@@ -1,0 +1,160 @@
+#include "tools/cellsim/paper_campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "modal/campaign_io.hpp"
+#include "robot/robot_io.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace redmill::cellsim {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::filesystem::path shipped() { return testing::datasets_dir() / "paper_cell" / "campaign.h5"; }
+
+PaperCampaignOptions small_options() {
+  PaperCampaignOptions o;
+  o.point_ids = {2, 14};
+  o.gamma_min_deg = -20;
+  o.gamma_max_deg = 20;
+  o.gamma_step_deg = 20;
+  o.good_hits = 2;
+  o.bad_hit_every = 2;
+  return o;
+}
+
+TEST(PaperCampaign, GeneratesPosturesHitsGroundTruthAndPlantedBadHits) {
+  const PaperCell cell = paper_cell();
+  const auto generated = generate_paper_campaign(cell, small_options());
+  ASSERT_TRUE(generated.has_value()) << generated.error().message;
+  const Campaign& c = generated->campaign;
+  EXPECT_TRUE(c.info.synthetic);
+  EXPECT_NE(c.info.title.find("SYNTHETIC"), std::string::npos);
+  EXPECT_NE(c.info.description.find("SYNTHETIC"), std::string::npos);
+  ASSERT_EQ(c.postures.size(), 6u);  // 2 points x 3 gammas
+  EXPECT_EQ(c.postures[0].point_id, 2);
+  EXPECT_NEAR(c.postures[4].gamma_rad, 0.0, 1e-15);
+  ASSERT_EQ(c.ground_truth.size(), 12u);
+  // 12 (posture, direction) pairs x 2 good hits, plus one bad hit in every 2nd pair.
+  ASSERT_EQ(generated->planted.size(), 6u);
+  EXPECT_EQ(c.records.size(), 12u * 2u + 6u);
+  ASSERT_TRUE(validate_campaign(c).has_value());
+  int doubles = 0, overloads = 0;
+  for (const auto& b : generated->planted) {
+    const ImpactRecord& r = c.records[b.record_index];
+    EXPECT_EQ(r.posture_index, b.posture_index);
+    EXPECT_EQ(r.hit_index, b.hit_index);
+    EXPECT_EQ(r.excitation_direction, b.direction);
+    if (b.defect == HitDefect::kOverload) {
+      ++overloads;
+      EXPECT_DOUBLE_EQ(r.force.maxCoeff(), r.force_range);
+    } else {
+      ++doubles;
+      EXPECT_LT(r.force.maxCoeff(), r.force_range);
+    }
+  }
+  EXPECT_EQ(doubles, 3);
+  EXPECT_EQ(overloads, 3);
+  for (std::size_t i = 0; i < c.postures.size(); ++i) {
+    robot::JointVector q;
+    for (int j = 0; j < 6; ++j) q[j] = c.postures[i].q_rad[j];
+    const auto truth = ground_truth_modes(cell, q);
+    EXPECT_EQ(c.ground_truth[2 * i].direction, Direction::kX);
+    EXPECT_EQ(c.ground_truth[2 * i].modes[0].stiffness_n_per_m, truth.x[0].stiffness_n_per_m);
+    EXPECT_EQ(c.ground_truth[2 * i + 1].modes[0].stiffness_n_per_m, truth.y[0].stiffness_n_per_m);
+    const Eigen::Vector3d tcp(c.postures[i].tcp_position_m[0], c.postures[i].tcp_position_m[1],
+                              c.postures[i].tcp_position_m[2]);
+    EXPECT_LT(
+        (tcp - Eigen::Vector3d(i < 3 ? 0.910 : 0.860, i < 3 ? -0.095 : -0.035, 0.1212)).norm(),
+        1e-9);
+  }
+  // Same seed: the same data; another seed: other noise and scatter, the same ground truth.
+  const auto again = generate_paper_campaign(cell, small_options());
+  ASSERT_TRUE(again.has_value());
+  for (std::size_t k = 0; k < c.records.size(); ++k) {
+    ASSERT_EQ(again->campaign.records[k].response, c.records[k].response);
+  }
+  auto other_options = small_options();
+  other_options.seed = 7;
+  const auto other = generate_paper_campaign(cell, other_options);
+  ASSERT_TRUE(other.has_value());
+  EXPECT_NE(other->campaign.records[0].response, c.records[0].response);
+  EXPECT_EQ(other->campaign.ground_truth[3].modes[0].stiffness_n_per_m,
+            c.ground_truth[3].modes[0].stiffness_n_per_m);
+}
+
+TEST(PaperCampaign, BadOptionsAreNamed) {
+  auto o = small_options();
+  o.point_ids = {16};
+  const auto bad_point = generate_paper_campaign(paper_cell(), o);
+  ASSERT_FALSE(bad_point.has_value());
+  EXPECT_NE(bad_point.error().message.find("16"), std::string::npos);
+  o = small_options();
+  o.gamma_max_deg = 50;
+  const auto bad_gamma = generate_paper_campaign(paper_cell(), o);
+  ASSERT_FALSE(bad_gamma.has_value());
+  EXPECT_NE(bad_gamma.error().message.find("gamma"), std::string::npos);
+}
+
+// The shipped file: SYNTHETIC, under 5 MB, int16 counts, every posture of the default campaign,
+// ground truth equal to the cell model at the stored joint angles.
+TEST(PaperCampaign, ShippedCampaignIsTheDocumentedSyntheticCampaign) {
+  ASSERT_TRUE(std::filesystem::exists(shipped())) << shipped();
+  EXPECT_LT(std::filesystem::file_size(shipped()), 5u * 1000u * 1000u);
+  const auto read = read_campaign(shipped());
+  ASSERT_TRUE(read.has_value()) << read.error().message;
+  const Campaign& c = *read;
+  EXPECT_TRUE(c.info.synthetic);
+  EXPECT_NE(c.info.title.find("SYNTHETIC"), std::string::npos);
+  EXPECT_EQ(c.postures.size(), 15u * 9u);
+  EXPECT_EQ(c.ground_truth.size(), 2 * c.postures.size());
+  const PaperCell cell = paper_cell();
+  for (std::size_t i = 0; i < c.postures.size(); ++i) {
+    EXPECT_NEAR(c.postures[i].gamma_rad, (-40.0 + 10.0 * static_cast<double>(i % 9)) * kDeg, 1e-12);
+    robot::JointVector q;
+    for (int j = 0; j < 6; ++j) q[j] = c.postures[i].q_rad[j];
+    const auto truth = ground_truth_modes(cell, q);
+    for (int d = 0; d < 2; ++d) {
+      const auto& stored = c.ground_truth[2 * i + d].modes;
+      const auto& model = d == 0 ? truth.x : truth.y;
+      ASSERT_EQ(stored.size(), model.size());
+      for (std::size_t m = 0; m < stored.size(); ++m) {
+        EXPECT_NEAR(stored[m].stiffness_n_per_m / model[m].stiffness_n_per_m, 1.0, 1e-9);
+        EXPECT_NEAR(stored[m].natural_frequency_hz / model[m].natural_frequency_hz, 1.0, 1e-9);
+      }
+    }
+  }
+  for (const auto& r : c.records) {
+    ASSERT_EQ(r.force_unit, ChannelUnit::kVolt);
+    ASSERT_GT(r.force_step, 0.0);
+    ASSERT_GT(r.response_step, 0.0);
+  }
+  const auto robot = robot::parse_robot_toml(c.robot.text, "campaign robot");
+  ASSERT_TRUE(robot.has_value()) << robot.error().message;
+}
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(PaperCampaign, ShippedToolPathAndRobotFilesAreTheGeneratorsOutput) {
+  const PaperCell cell = paper_cell();
+  const auto folder = testing::datasets_dir() / "paper_cell";
+  EXPECT_EQ(slurp(folder / "slots.csv"), paper_toolpath_csv(cell));
+  EXPECT_EQ(slurp(folder / "robot.toml"), robot_toml(cell));
+  const std::string csv = paper_toolpath_csv(cell);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "x_mm,y_mm,z_mm,i,j,k");
+  EXPECT_NE(csv.find("935.0,-95.0,121.2,0,0,1\n935.0,-65.0,121.2,0,0,1\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace redmill::cellsim

@@ -1,0 +1,58 @@
+#pragma once
+// Generates the SYNTHETIC paper-like impact-test campaign of the paper cell: postures = test
+// points x gamma, simulated x and y hits per posture (good ones plus planted bad ones), raw int16
+// ADC counts in volts, and the ground-truth modes of every posture. Bit-for-bit reproducible
+// from the seed: every record draws from its own stream (seed, posture, direction, hit).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "modal/campaign.hpp"
+#include "modal/error.hpp"
+#include "modal/progress.hpp"
+#include "tools/cellsim/impact_simulator.hpp"
+#include "tools/cellsim/paper_cell.hpp"
+
+namespace redmill::cellsim {
+
+struct PaperCampaignOptions {
+  std::uint64_t seed = 2024;
+  std::vector<int> point_ids;  // Table 1 numbers; empty: all 15
+  // gamma from gamma_min_deg to gamma_max_deg in gamma_step_deg (the paper tested -40..40 by 10;
+  // DESIGN.md: coarser sampling misses the best gamma).
+  double gamma_min_deg = -40.0;
+  double gamma_max_deg = 40.0;
+  double gamma_step_deg = 10.0;
+  int good_hits = 3;  // per posture and direction
+  // One extra, planted bad hit in every bad_hit_every-th (posture, direction) pair, alternately a
+  // double hit and an overload, at a position within the pair drawn from the seed. 0: none.
+  int bad_hit_every = 5;
+  ImpactTestOptions impact;
+};
+
+Expected<void> validate(const PaperCampaignOptions& options, const PaperCell& cell);
+
+struct PlantedBadHit {
+  std::size_t record_index = 0;
+  int posture_index = 0;
+  Direction direction = Direction::kX;
+  int hit_index = 0;
+  HitDefect defect = HitDefect::kNone;
+};
+
+struct PaperCampaign {
+  Campaign campaign;  // info.synthetic = true, ground_truth filled, no processing results
+  std::vector<PlantedBadHit> planted;
+};
+
+// Fails (naming the field or the point) on bad options, unreachable postures or cancellation.
+Expected<PaperCampaign> generate_paper_campaign(const PaperCell& cell,
+                                                const PaperCampaignOptions& options,
+                                                const ProgressCallback& progress = {});
+
+// The tool path of the paper's slots: one slot per x of Table 1, fed along +y_base (the milling
+// frame's x) through its three test points; CSV `x_mm,y_mm,z_mm,i,j,k` (INTERFACE.md), tool axis
+// (0, 0, 1), points in slot order (ids 1, 6, 11, 2, 7, 12, ...).
+std::string paper_toolpath_csv(const PaperCell& cell);
+
+}  // namespace redmill::cellsim

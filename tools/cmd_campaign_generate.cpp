@@ -1,0 +1,142 @@
+// `redmill campaign generate --seed N --out FILE.h5 [...]`: the SYNTHETIC paper-like campaign
+// (tools/cellsim, datasets/paper_cell). Registered under "campaign_generate" so that it runs after
+// "campaign" (the registry is ordered by name) and adds itself to that subcommand.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <sstream>
+
+#include "modal/atomic_write.hpp"
+#include "modal/campaign_io.hpp"
+#include "tools/cellsim/paper_campaign.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/terminal.hpp"
+
+namespace redmill::cli {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+nlohmann::json modes_json(const std::vector<Mode>& modes) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& m : modes) {
+    list.push_back({{"f_hz", m.natural_frequency_hz},
+                    {"zeta", m.damping_ratio},
+                    {"modal_mass_kg", m.modal_mass_kg},
+                    {"stiffness_n_per_m", m.stiffness_n_per_m},
+                    {"residue", {m.residue.real(), m.residue.imag()}}});
+  }
+  return list;
+}
+
+nlohmann::json ground_truth_json(const cellsim::PaperCampaign& generated, std::uint64_t seed) {
+  const Campaign& c = generated.campaign;
+  nlohmann::json postures = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.postures.size(); ++i) {
+    const Posture& p = c.postures[i];
+    nlohmann::json q = nlohmann::json::array();
+    for (double v : p.q_rad) q.push_back(v / kDeg);
+    postures.push_back({{"posture_index", i},
+                        {"point_id", p.point_id},
+                        {"gamma_deg", std::round(p.gamma_rad / kDeg * 1e9) / 1e9},
+                        {"q_deg", q},
+                        {"modes",
+                         {{"x", modes_json(c.ground_truth[2 * i].modes)},
+                          {"y", modes_json(c.ground_truth[2 * i + 1].modes)}}}});
+  }
+  nlohmann::json planted = nlohmann::json::array();
+  for (const auto& b : generated.planted) {
+    planted.push_back({{"record_index", b.record_index},
+                       {"posture_index", b.posture_index},
+                       {"direction", std::string(to_string(b.direction))},
+                       {"hit_index", b.hit_index},
+                       {"reason", cellsim::to_string(b.defect)}});
+  }
+  return {{"synthetic", true},
+          {"note", "SYNTHETIC ground truth of redmill's paper-like campaign (not a measurement)"},
+          {"seed", seed},
+          {"postures", postures},
+          {"planted_bad_hits", planted}};
+}
+
+void setup(CLI::App& root) {
+  CLI::App* campaign = root.get_subcommand("campaign");
+  auto* generate = campaign->add_subcommand(
+      "generate",
+      "Generate the SYNTHETIC paper-like campaign (IRB 2400 cell, Table 1 points, simulated hits "
+      "with known ground truth) bit for bit from a seed");
+  struct Args {
+    std::uint64_t seed = cellsim::PaperCampaignOptions{}.seed;
+    std::string out, ground_truth, path_out, robot_out;
+    std::vector<int> points;
+    double gamma_min_deg = -40.0, gamma_max_deg = 40.0, gamma_step_deg = 10.0;
+    int hits = 3, bad_every = 5;
+    bool no_spindle_mode = false;
+  };
+  auto a = std::make_shared<Args>();
+  generate->add_option("--seed", a->seed, "Random seed (default 2024)");
+  generate->add_option("--out", a->out, "Campaign file to write (.h5)")->required();
+  generate->add_option("--ground-truth", a->ground_truth,
+                       "Also write the ground truth (modes per posture, planted bad hits) as JSON");
+  generate->add_option("--path-out", a->path_out,
+                       "Also write the paper's slot tool path (CSV x_mm,y_mm,z_mm,i,j,k)");
+  generate->add_option("--robot-out", a->robot_out, "Also write the cell's robot TOML");
+  generate->add_option("--points", a->points, "Table 1 point ids (default: all 15)")
+      ->delimiter(',');
+  generate->add_option("--gamma-min-deg", a->gamma_min_deg, "Smallest gamma (default -40)");
+  generate->add_option("--gamma-max-deg", a->gamma_max_deg, "Largest gamma (default 40)");
+  generate->add_option("--gamma-step-deg", a->gamma_step_deg, "gamma step (default 10)");
+  generate->add_option("--hits", a->hits, "Good hits per posture and direction (default 3)");
+  generate->add_option("--bad-hit-every", a->bad_every,
+                       "Plant one bad hit in every N-th (posture, direction); 0: none (default 5)");
+  generate->add_flag("--no-spindle-mode", a->no_spindle_mode,
+                     "Leave out the posture-independent spindle mode (1200 Hz)");
+  generate->callback([a] {
+    cellsim::PaperCell cell = cellsim::paper_cell();
+    cell.dynamics.spindle_mode = !a->no_spindle_mode;
+    cellsim::PaperCampaignOptions options;
+    options.seed = a->seed;
+    options.point_ids = a->points;
+    options.gamma_min_deg = a->gamma_min_deg;
+    options.gamma_max_deg = a->gamma_max_deg;
+    options.gamma_step_deg = a->gamma_step_deg;
+    options.good_hits = a->hits;
+    options.bad_hit_every = a->bad_every;
+    auto generated =
+        cellsim::generate_paper_campaign(cell, options, terminal_progress_bar("generating"));
+    if (!generated) throw CommandError(generated.error().message);
+    if (auto written = write_campaign(a->out, generated->campaign); !written) {
+      throw CommandError(written.error().message, 1);
+    }
+    if (!a->ground_truth.empty()) {
+      auto w = write_text_atomically(a->ground_truth,
+                                     ground_truth_json(*generated, a->seed).dump(1) + "\n");
+      if (!w) throw CommandError(w.error().message, 1);
+    }
+    if (!a->path_out.empty()) {
+      auto w = write_text_atomically(a->path_out, cellsim::paper_toolpath_csv(cell));
+      if (!w) throw CommandError(w.error().message, 1);
+    }
+    if (!a->robot_out.empty()) {
+      auto w = write_text_atomically(a->robot_out, cellsim::robot_toml(cell));
+      if (!w) throw CommandError(w.error().message, 1);
+    }
+    const CampaignSummary s = summarize(generated->campaign);
+    nlohmann::json summary = {{"file", a->out},
+                              {"synthetic", true},
+                              {"seed", a->seed},
+                              {"postures", s.postures},
+                              {"records", s.records},
+                              {"planted_bad_hits", generated->planted.size()},
+                              {"spindle_mode", cell.dynamics.spindle_mode}};
+    write_output("", summary.dump(2));
+  });
+}
+
+const bool registered = register_command("campaign_generate", setup);
+
+}  // namespace
+}  // namespace redmill::cli
