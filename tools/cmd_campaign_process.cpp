@@ -1,0 +1,190 @@
+// `redmill campaign process C.h5 --out P.h5`: records -> FRFs (modal/frf_estimation.hpp, with
+// per-hit acceptance) -> modes (fitting/modal_fit.hpp) for every posture and direction, written
+// into a copy of the campaign atomically. Hooks into the `campaign` subcommand of
+// tools/cmd_campaign.cpp without touching it: the registry sets commands up in name order, so
+// "campaign.process" runs after "campaign" and finds it.
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "fitting/modal_fit.hpp"
+#include "modal/campaign_io.hpp"
+#include "modal/frf_estimation.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/terminal.hpp"
+
+namespace redmill::cli {
+namespace {
+
+struct Args {
+  std::string input, out, report, estimator = "H1", method = "lsce", band, near;
+  double force_window = 0.0, exp_window = 1.0;
+  int max_order = 40, threads = 2;
+  bool keep_bad_hits = false;
+};
+
+std::vector<double> numbers(const std::string& text, const std::string& option, char sep) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, sep)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
+      throw CommandError(fmt::format("{} {}: '{}' is not a number", option, text, item));
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+void run(const Args& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto campaign = read_campaign(a.input);
+  if (!campaign) throw CommandError(campaign.error().message);
+
+  FrfOptions frf_options;
+  const auto estimator = parse_frf_estimator(a.estimator);
+  if (!estimator) throw CommandError("--estimator " + a.estimator + ": expected H1, H2 or Hv");
+  frf_options.estimator = *estimator;
+  frf_options.form = FrfForm::kReceptance;
+  frf_options.force_window_fraction = a.force_window;
+  frf_options.exp_window_final_value = a.exp_window;
+  frf_options.reject_bad_hits = !a.keep_bad_hits;
+  if (auto valid = frf_options.validate(); !valid) throw CommandError(valid.error().message);
+
+  fitting::FitOptions fit;
+  if (a.method == "lsce") {
+    fit.sweep.method = fitting::PoleMethod::kLsce;
+  } else if (a.method == "lscf") {
+    fit.sweep.method = fitting::PoleMethod::kLscf;
+  } else {
+    throw CommandError("--method " + a.method + ": expected lsce or lscf");
+  }
+  fit.sweep.max_order = a.max_order;
+  if (!a.band.empty()) {
+    const auto b = numbers(a.band, "--band-hz", ':');
+    if (b.size() != 2) throw CommandError("--band-hz " + a.band + ": expected LO:HI");
+    fit.band_lo_hz = b[0];
+    fit.band_hi_hz = b[1];
+  }
+  if (!a.near.empty()) fit.selection.near_hz = numbers(a.near, "--near-hz", ',');
+  if (auto valid = fit.validate(); !valid) throw CommandError(valid.error().message);
+  if (a.threads < 1) throw CommandError(fmt::format("--threads {}: must be >= 1", a.threads));
+
+  // 1. FRFs and per-hit acceptance (campaign.frfs, campaign.hit_assessments).
+  auto frfs = estimate_campaign_frfs(*campaign, frf_options, terminal_progress_bar("FRFs"));
+  if (!frfs) throw CommandError(a.input + ": " + frfs.error().message);
+  if (frfs->cancelled) throw CommandError("campaign process: cancelled", 1);
+
+  // 2. Modes per posture and direction (independent fits, `threads` workers).
+  const std::size_t n = campaign->frfs.size();
+  std::vector<fitting::FitResult> results(n);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  const ProgressCallback bar = terminal_progress_bar("modes");
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      results[i] = fitting::fit_modes(campaign->frfs[i].frf, fit);
+      const std::size_t finished = ++done;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      report(bar, {"posture " + std::to_string(campaign->frfs[i].posture_index), finished, n});
+    }
+  };
+  std::vector<std::thread> pool;
+  const auto workers =
+      std::min<std::size_t>(static_cast<std::size_t>(a.threads), std::max<std::size_t>(n, 1));
+  for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  campaign->modes.clear();
+  nlohmann::json failures = nlohmann::json::array();
+  nlohmann::json fits = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& pf = campaign->frfs[i];
+    const auto& r = results[i];
+    const std::string dir(to_string(pf.frf.response_direction));
+    nlohmann::json f_hz = nlohmann::json::array();
+    if (r.summary.success) {
+      PostureModes pm;
+      pm.posture_index = pf.posture_index;
+      pm.direction = pf.frf.response_direction;
+      pm.modes = r.modes.front();
+      for (const auto& m : pm.modes) f_hz.push_back(m.natural_frequency_hz);
+      campaign->modes.push_back(std::move(pm));
+    } else {
+      failures.push_back(
+          {{"posture", pf.posture_index}, {"direction", dir}, {"message", r.summary.message}});
+    }
+    fits.push_back({{"posture", pf.posture_index},
+                    {"direction", dir},
+                    {"success", r.summary.success},
+                    {"f_hz", f_hz},
+                    {"synthesis_error",
+                     r.summary.synthesis_error.empty() ? 0.0 : r.summary.synthesis_error.front()},
+                    {"warnings", r.summary.warnings}});
+  }
+
+  // 3. One atomic write.
+  if (auto written = write_campaign(a.out, *campaign); !written) {
+    throw CommandError(written.error().message);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json summary = {{"file", a.out},
+                                  {"frfs", frfs->frfs},
+                                  {"hits_rejected", frfs->hits_rejected},
+                                  {"skipped", frfs->skipped},
+                                  {"mode_sets", campaign->modes.size()},
+                                  {"fit_failures", failures},
+                                  {"fits", fits},
+                                  {"seconds", seconds}};
+  write_output(a.report, summary.dump(2));
+  if (!failures.empty()) {
+    std::string first = failures.front()["message"].get<std::string>();
+    throw CommandError(
+        fmt::format("{}: {} of {} fits failed (no modes stored for them); first: "
+                    "posture {} {}: {}",
+                    a.out, failures.size(), n, failures.front()["posture"].get<int>(),
+                    failures.front()["direction"].get<std::string>(), first),
+        3);
+  }
+}
+
+void setup(CLI::App& root) {
+  CLI::App* campaign = nullptr;
+  try {
+    campaign = root.get_subcommand("campaign");
+  } catch (const CLI::Error&) {
+    return;  // no `campaign` command in this build
+  }
+  auto* cmd = campaign->add_subcommand(
+      "process", "FRFs (with per-hit acceptance) and modes for every posture and direction");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("file", a->input, "Campaign file (.h5)")->required();
+  cmd->add_option("--out", a->out, "Processed campaign file (.h5)")->required();
+  cmd->add_option("--report", a->report, "Processing summary JSON (standard output when absent)");
+  cmd->add_option("--estimator", a->estimator, "H1|H2|Hv")->capture_default_str();
+  cmd->add_option("--force-window", a->force_window, "Force window: kept fraction of the record");
+  cmd->add_option("--exp-window", a->exp_window, "Exponential window value at the last sample");
+  cmd->add_flag("--keep-bad-hits", a->keep_bad_hits, "Average rejected hits too");
+  cmd->add_option("--method", a->method, "Pole estimator lsce|lscf")->capture_default_str();
+  cmd->add_option("--band-hz", a->band, "Fit band LO:HI in Hz (default: the whole FRF)");
+  cmd->add_option("--near-hz", a->near, "Modes near F1,F2,... (default: automatic)");
+  cmd->add_option("--max-order", a->max_order, "Highest model order")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Fitting threads")->capture_default_str();
+  cmd->callback([a] { run(*a); });
+}
+
+const bool registered = register_command("campaign.process", setup);
+
+}  // namespace
+}  // namespace redmill::cli
