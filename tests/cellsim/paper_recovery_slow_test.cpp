@@ -55,6 +55,7 @@ TEST(PaperCampaignRecovery, ProcessingRecoversGroundTruthAndRejectsExactlyThePla
       const auto fit = fitting::fit_modes(frf->frf, fit_options);
       ASSERT_TRUE(fit.summary.success) << "posture " << p << ": " << fit.summary.message;
       ASSERT_EQ(fit.modes.size(), 1u);
+      EXPECT_EQ(fit.modes[0].size(), truth.size()) << "posture " << p << " " << to_string(dir);
       for (const auto& t : truth) {
         const Mode* best = nullptr;
         for (const auto& m : fit.modes[0]) {
