@@ -1,0 +1,412 @@
+// `redmill optimize [--job JOB.toml] --out DIR [--threads N] [--no-smooth]`: the gamma optimizer
+// (INTERFACE.md "The gamma optimizer"). Thin over robot/planner: read the job, the robot, the map
+// (or a campaign's identified modes) and the CL path, run plan_gamma, write DIR/gamma_sweep.csv,
+// plan.csv, summary.json, result.h5 and the plots (gnuplot, when installed).
+//
+// Without --job it runs the bundled synthetic paper-like example: the paper cell of
+// tools/cellsim (ABB IRB 2400 + spindle bracket, the 15 points of Table 1), gamma -45..45 deg,
+// Table 2's cut, and a posture map built from the cell's sampled postures (gamma -40..40 deg in
+// 10 deg steps, as the bundled campaign samples them).
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "idw/map_file.hpp"
+#include "idw/posture_map.hpp"
+#include "modal/atomic_write.hpp"
+#include "modal/campaign_io.hpp"
+#include "robot/cl_path.hpp"
+#include "robot/planner/gamma_planner.hpp"
+#include "robot/planner/plan_io.hpp"
+#include "robot/planner/planner_models.hpp"
+#include "robot/robot_io.hpp"
+#include "stability/lobes.hpp"
+#include "tools/cellsim/paper_cell.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/milling_job.hpp"
+#include "tools/terminal.hpp"
+
+namespace redmill::cli {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double rad(double deg) { return deg * kPi / 180.0; }
+double deg(double r) { return r * 180.0 / kPi; }
+
+template <class T>
+T unwrap(Expected<T> value) {
+  if (!value) throw CommandError(value.error().message);
+  return std::move(*value);
+}
+void unwrap(Expected<void> value) {
+  if (!value) throw CommandError(value.error().message);
+}
+
+struct OptimizeJob {
+  stability::MillingJob job;
+  stability::LobeOptions lobes;
+  bool has_lobes = false;
+  stability::SdmOptions sdm;
+  robot::Robot robot;
+  idw::PostureMap map;
+  std::vector<planner::ClPoint> path;
+  planner::GammaSearchOptions options;
+  std::string description;
+};
+
+// --- CL path: robot/cl_path.hpp reads APT CLDATA and CSV ---------------------------------------
+
+std::vector<planner::ClPoint> read_cl_path(const std::filesystem::path& file) {
+  const robot::ToolPath tool_path = unwrap(robot::read_tool_path(file.string()));
+  std::vector<planner::ClPoint> path;
+  for (const auto& point : tool_path.points) {
+    planner::ClPoint cl;
+    cl.id = static_cast<int>(path.size()) + 1;
+    cl.position_m = point.position;
+    cl.axis = point.axis;
+    path.push_back(cl);
+  }
+  if (path.empty()) throw CommandError(file.string() + ": path.cl_file: no CL point");
+  return path;
+}
+
+// --- the job file ------------------------------------------------------------------------------
+
+std::string string_key(const toml::table& root, const std::string& key, const std::string& source) {
+  const auto* node = root.get(key);
+  if (node == nullptr) return {};
+  const auto value = node->value<std::string>();
+  if (!value) throw CommandError(source + ": " + key + ": must be a string (a file path)");
+  return *value;
+}
+
+double number_key(const toml::table& table, const std::string& key, const std::string& full,
+                  const std::string& source, double fallback) {
+  const auto* node = table.get(key);
+  if (node == nullptr) return fallback;
+  const auto value = node->value<double>();
+  if (!value || !std::isfinite(*value)) {
+    throw CommandError(source + ": " + full + ": must be a number");
+  }
+  return *value;
+}
+
+void read_gamma_table(const toml::table& root, const std::string& source,
+                      planner::GammaSearchOptions& options) {
+  const auto* node = root.get("gamma");
+  if (node == nullptr) return;
+  const auto* table = node->as_table();
+  if (table == nullptr) throw CommandError(source + ": gamma: must be a table ([gamma])");
+  static const char* const kKnown[] = {"min_deg",  "max_deg",
+                                       "step_deg", "objective",
+                                       "smooth",   "max_joint_jump_deg",
+                                       "threads",  "joint_jump_weight_per_deg",
+                                       "dynamics"};
+  for (const auto& [key, value] : *table) {
+    const std::string name(key.str());
+    if (std::find(std::begin(kKnown), std::end(kKnown), name) == std::end(kKnown)) {
+      throw CommandError(source + ": gamma." + name + ": unknown key");
+    }
+  }
+  options.gamma_min_rad =
+      rad(number_key(*table, "min_deg", "gamma.min_deg", source, deg(options.gamma_min_rad)));
+  options.gamma_max_rad =
+      rad(number_key(*table, "max_deg", "gamma.max_deg", source, deg(options.gamma_max_rad)));
+  options.gamma_step_rad =
+      rad(number_key(*table, "step_deg", "gamma.step_deg", source, deg(options.gamma_step_rad)));
+  options.max_joint_jump_rad =
+      rad(number_key(*table, "max_joint_jump_deg", "gamma.max_joint_jump_deg", source,
+                     deg(options.max_joint_jump_rad)));
+  options.joint_jump_weight_per_rad =
+      number_key(*table, "joint_jump_weight_per_deg", "gamma.joint_jump_weight_per_deg", source,
+                 options.joint_jump_weight_per_rad * kPi / 180.0) *
+      180.0 / kPi;
+  options.threads =
+      static_cast<int>(number_key(*table, "threads", "gamma.threads", source, options.threads));
+  if (const auto* objective = table->get("objective")) {
+    const auto text = objective->value<std::string>();
+    if (!text) throw CommandError(source + ": gamma.objective: must be a string");
+    options.objective = unwrap(planner::parse_objective(*text));
+  }
+  for (const char* flag : {"smooth", "dynamics"}) {
+    if (const auto* value = table->get(flag)) {
+      const auto b = value->value<bool>();
+      if (!b)
+        throw CommandError(source + ": gamma." + std::string(flag) + ": must be true or false");
+      (std::string(flag) == "smooth" ? options.smooth : options.dynamics) = *b;
+    }
+  }
+}
+
+idw::PostureMap map_from_campaign(const std::filesystem::path& file) {
+  const Campaign campaign = unwrap(read_campaign(file));
+  auto samples = idw::samples_from_campaign(campaign, false);
+  if (!samples || samples->empty()) {
+    throw CommandError(file.string() +
+                       ": campaign: no identified modes (process it first with `redmill campaign "
+                       "process`; on-the-fly processing is not available in this build)");
+  }
+  return unwrap(idw::PostureMap::build(std::move(*samples), idw::MapSettings{}));
+}
+
+OptimizeJob read_job(const std::filesystem::path& file) {
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& error) {
+    throw CommandError(file.string() + ":" + std::to_string(error.source().begin.line) + ": " +
+                       std::string(error.description()));
+  }
+  const std::string source = file.string();
+  if (root.contains("modes")) {
+    throw CommandError(source +
+                       ": modes: not allowed in an optimizer job (the map predicts the "
+                       "tool-tip modes at every posture)");
+  }
+  // The milling job reader needs modes; a placeholder is set and replaced per posture.
+  toml::table with_modes = root;
+  toml::array placeholder;
+  placeholder.push_back(toml::table{{"f_hz", 100.0}, {"zeta", 0.05}, {"stiffness_n_per_m", 1e7}});
+  with_modes.insert("modes", toml::table{{"x", placeholder}});
+  MillingJobReadOptions read_options;
+  read_options.extra_top_level = {"robot", "map", "campaign", "path", "gamma"};
+  const auto milling = unwrap(parse_milling_job(with_modes, source, read_options));
+
+  OptimizeJob job;
+  job.job = milling.job;
+  job.job.modes = {};
+  job.lobes = milling.lobes;
+  job.has_lobes = milling.has_lobes;
+  job.options.sdm = milling.sdm;
+  const auto folder = file.parent_path();
+  auto resolve = [&](const std::string& name) {
+    const std::filesystem::path p(name);
+    return p.is_absolute() ? p : folder / p;
+  };
+  const std::string robot_file = string_key(root, "robot", source);
+  if (robot_file.empty()) throw CommandError(source + ": robot: missing (robot TOML or URDF)");
+  job.robot = unwrap(robot::read_robot(resolve(robot_file).string()));
+  const std::string map_file = string_key(root, "map", source);
+  const std::string campaign_file = string_key(root, "campaign", source);
+  if (map_file.empty() == campaign_file.empty()) {
+    throw CommandError(source + ": map / campaign: give exactly one of them");
+  }
+  job.map = map_file.empty() ? map_from_campaign(resolve(campaign_file))
+                             : unwrap(idw::read_map(resolve(map_file)));
+  const auto* path_table = root["path"].as_table();
+  if (path_table == nullptr) throw CommandError(source + ": path: missing [path] table");
+  for (const auto& [key, value] : *path_table) {
+    if (key.str() != "cl_file") {
+      throw CommandError(source + ": path." + std::string(key.str()) + ": unknown key");
+    }
+  }
+  const auto cl = (*path_table)["cl_file"].value<std::string>();
+  if (!cl) throw CommandError(source + ": path.cl_file: missing (string)");
+  job.path = read_cl_path(resolve(*cl));
+  read_gamma_table(root, source, job.options);
+  job.description = source;
+  return job;
+}
+
+// --- the bundled example -----------------------------------------------------------------------
+
+OptimizeJob bundled_example() {
+  OptimizeJob job;
+  const auto cell = cellsim::paper_cell();
+  job.robot = cell.robot;
+  // Table 2's cut.
+  job.job.tool.teeth = 3;
+  job.job.tool.diameter_m = 6e-3;
+  job.job.coefficients.kt_n_per_m2 = 1661.8e6;
+  job.job.coefficients.kr_n_per_m2 = 1240.8e6;
+  job.job.cut.milling = stability::MillingKind::kSlot;
+  job.job.cut.radial_immersion = 1.0;
+  job.job.cut.spindle_rpm = 5000.0;
+  job.job.cut.axial_depth_m = 1e-3;
+  job.job.cut.feed_per_tooth_m = 120e-3 / (5000.0 * 3.0);
+  for (const auto& point : cell.points) {
+    planner::ClPoint cl;
+    cl.id = point.id;
+    cl.position_m = point.position_m;
+    cl.axis = Eigen::Vector3d::UnitZ();
+    job.path.push_back(cl);
+  }
+  // The map: the cell's ground-truth modes at the sampled postures (gamma -40..40 by 10).
+  std::vector<double> sampled;
+  for (int g = -40; g <= 40; g += 10) sampled.push_back(rad(g));
+  std::vector<idw::ModalSample> samples;
+  for (const auto& point : cell.points) {
+    const auto q = unwrap(cellsim::joint_path(cell, point, sampled));
+    for (const auto& joints : q) {
+      idw::ModalSample sample;
+      sample.posture_index = static_cast<int>(samples.size());
+      for (int j = 0; j < 6; ++j) sample.q_rad[j] = joints[j];
+      const auto truth = cellsim::ground_truth_modes(cell, joints);
+      sample.modes[0] = truth.x;
+      sample.modes[1] = truth.y;
+      samples.push_back(std::move(sample));
+    }
+  }
+  job.map = unwrap(idw::PostureMap::build(std::move(samples), idw::MapSettings{}));
+  job.options.gamma_min_rad = cell.gamma_min_rad;
+  job.options.gamma_max_rad = cell.gamma_max_rad;
+  job.options.gamma_step_rad = rad(5.0);
+  job.description =
+      "bundled SYNTHETIC paper cell (IRB 2400 + spindle bracket, 15 points of Table 1, IDW map of "
+      "the ground-truth modes at gamma -40..40 by 10 deg)";
+  return job;
+}
+
+// --- plots -------------------------------------------------------------------------------------
+
+bool have_gnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// gnuplot writes the temporary file of the atomic writer; `body` is the plot commands.
+void gnuplot_png(const std::filesystem::path& image, const std::string& body) {
+  unwrap(write_atomically(image, [&](const std::filesystem::path& tmp) -> Expected<void> {
+    const std::filesystem::path script = tmp.string() + ".gp";
+    const std::string text = "set terminal pngcairo size 1000,620\nset output " +
+                             quoted(tmp.string()) + "\nset datafile separator ','\n" +
+                             "set key outside right noenhanced\nset grid\n" + body;
+    if (auto ok = write_text_atomically(script, text); !ok) return ok;
+    const int rc = std::system(("gnuplot " + quoted(script.string()) + " 2>/dev/null").c_str());
+    std::filesystem::remove(script);
+    if (rc != 0) return fail(image.string() + ": gnuplot failed");
+    return {};
+  }));
+}
+
+// One curve per point: column `column` of gamma_sweep.csv against gamma_deg.
+std::string per_point_curves(const std::filesystem::path& sweep,
+                             const std::vector<planner::ClPoint>& path, int column) {
+  std::string plot = "plot ";
+  for (std::size_t p = 0; p < path.size(); ++p) {
+    plot +=
+        fmt::format("{}{} every ::1 using ($1=={} ? $2 : 1/0):{} with linespoints title 'point {}'",
+                    p ? ", " : "", quoted(sweep.string()), path[p].id, column, path[p].id);
+  }
+  return plot + "\n";
+}
+
+void write_plots(const std::filesystem::path& out, const OptimizeJob& job,
+                 const planner::GammaPlan& plan, const ProgressCallback& progress) {
+  const auto sweep = out / "gamma_sweep.csv";
+  const std::string objective = planner::to_string(job.options.objective);
+  // gamma_sweep.csv columns: 2 gamma_deg, 5 spectral_radius, 19 objective, 20 kx, 21 ky.
+  gnuplot_png(out / "objective_vs_gamma.png", "set xlabel 'gamma (deg)'\nset ylabel '" + objective +
+                                                  " objective (stable gamma only)'\n" +
+                                                  per_point_curves(sweep, job.path, 19));
+  gnuplot_png(out / "spectral_radius_vs_gamma.png",
+              "set xlabel 'gamma (deg)'\nset ylabel 'spectral radius'\nset arrow from graph 0, "
+              "first 1 to graph 1, first 1 nohead dt 2\n" +
+                  per_point_curves(sweep, job.path, 5));
+  gnuplot_png(out / "stiffness_vs_gamma.png",
+              "set xlabel 'gamma (deg)'\nset ylabel 'predicted modal stiffness (N/m)'\nset "
+              "multiplot layout 1,2\nset title 'x (feed)'\n" +
+                  per_point_curves(sweep, job.path, 20) + "set title 'y (normal)'\n" +
+                  per_point_curves(sweep, job.path, 21) + "unset multiplot\n");
+
+  // Lobes of the first point at the chosen gamma beside gamma = 0.
+  if (!plan.success || plan.points.empty() || plan.points[0].gamma_zero < 0) return;
+  const auto& point = plan.points[0];
+  const auto& chosen = plan.candidates[0][point.chosen];
+  const auto& zero = plan.candidates[0][point.gamma_zero];
+  if (!zero.has_q) return;
+  stability::LobeOptions lobes = job.lobes;
+  if (!job.has_lobes) lobes.rpm_points = 120;
+  lobes.threads = job.options.threads;
+  const auto modes = planner::modes_from_map(job.map);
+  std::string csv = "spindle_rpm,depth_limit_mm_chosen,depth_limit_mm_gamma0\n";
+  std::vector<stability::LobeResult> results;
+  for (const auto* c : {&chosen, &zero}) {
+    stability::MillingJob lobe_job = job.job;
+    lobe_job.modes = unwrap(modes(c->q));
+    results.push_back(
+        unwrap(stability::stability_lobes(lobe_job, lobes, job.options.sdm, progress)));
+  }
+  for (std::size_t i = 0; i < results[0].points.size(); ++i) {
+    csv += fmt::format("{:.6g},{:.6g},{:.6g}\n", results[0].points[i].spindle_rpm,
+                       results[0].points[i].depth_limit_m * 1e3,
+                       results[1].points[i].depth_limit_m * 1e3);
+  }
+  unwrap(write_text_atomically(out / "lobes_point1.csv", csv));
+  gnuplot_png(
+      out / "lobes_point1.png",
+      fmt::format("set xlabel 'spindle speed (rpm)'\nset ylabel 'depth limit (mm)'\n"
+                  "set title 'point {}: lobes at the chosen gamma beside gamma = 0'\n"
+                  "plot {} every ::1 using 1:2 with lines title 'gamma = {:.4g} deg', {} "
+                  "every ::1 using 1:3 with lines title 'gamma = 0 deg', {} with points pt 7 "
+                  "title 'cut'\n",
+                  job.path[0].id, quoted((out / "lobes_point1.csv").string()),
+                  deg(chosen.gamma_rad), quoted((out / "lobes_point1.csv").string()),
+                  fmt::format("'+' using ({}):({}) every ::0::0", job.job.cut.spindle_rpm,
+                              job.job.cut.axial_depth_m * 1e3)));
+}
+
+void setup(CLI::App& root) {
+  auto* command = root.add_subcommand(
+      "optimize",
+      "Choose the redundant angle gamma at every CL point (stable, feasible, minimal response)");
+  auto job_file = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto threads = std::make_shared<int>(-1);
+  auto no_smooth = std::make_shared<bool>(false);
+  auto no_plots = std::make_shared<bool>(false);
+  command->add_option("--job", *job_file,
+                      "Job TOML (stability tables + robot, map|campaign, [path], [gamma]); "
+                      "without it the bundled synthetic paper-like example runs");
+  command->add_option("--out", *out, "Output folder")->required();
+  command->add_option("--threads", *threads, "Worker threads (0 = all cores)");
+  command->add_flag("--no-smooth", *no_smooth, "Per-point optimum (gamma.smooth = false)");
+  command->add_flag("--no-plots", *no_plots, "Do not run gnuplot");
+  command->callback([=] {
+    OptimizeJob job = job_file->empty() ? bundled_example() : read_job(*job_file);
+    if (*threads >= 0) job.options.threads = *threads;
+    if (*no_smooth) job.options.smooth = false;
+    planner::PlannerInputs inputs;
+    inputs.robot = &job.robot;
+    inputs.path = job.path;
+    inputs.job = job.job;
+    inputs.modes = planner::modes_from_map(job.map);
+    inputs.response = planner::dynamic_response_evaluator();
+    const auto progress = terminal_progress_bar("optimize");
+    const auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    const std::filesystem::path folder(*out);
+    unwrap(planner::write_plan_outputs(folder, plan, job.path, job.options));
+    if (!*no_plots && have_gnuplot()) write_plots(folder, job, plan, progress);
+    if (!plan.success) {
+      throw CommandError(job.description + ": " + plan.message, 1);
+    }
+    std::printf("%s\n%s\n", job.description.c_str(), plan.brief_report().c_str());
+    std::printf("%-6s %10s %12s %10s %14s\n", "point", "gamma_deg", "objective", "rho",
+                "vs_gamma0_pct");
+    for (const auto& point : plan.points) {
+      const auto& c = plan.candidates[point.point][point.chosen];
+      double improvement = std::nan("");
+      if (point.gamma_zero >= 0 && plan.candidates[point.point][point.gamma_zero].feasible()) {
+        const double z = plan.candidates[point.point][point.gamma_zero].objective;
+        improvement = 100.0 * (z - c.objective) / z;
+      }
+      std::printf("%-6d %10.1f %12.4g %10.4f %14.1f\n", job.path[point.point].id, deg(c.gamma_rad),
+                  c.objective, c.spectral_radius, improvement);
+    }
+  });
+}
+
+const bool registered = register_command("optimize", setup);
+
+}  // namespace
+}  // namespace redmill::cli
