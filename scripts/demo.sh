@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled data, from a fresh Debian 12 machine: installs the packages, builds
-# redmill, and runs it. Usage: bash scripts/demo.sh [OUTPUT_DIR]
+# redmill, and runs the gamma optimizer on the bundled SYNTHETIC paper-like cell
+# (datasets/paper_cell: campaign processed on the fly -> posture map -> gamma* at the 15 points).
+# Usage: bash scripts/demo.sh [OUTPUT_DIR]      (default: out/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -8,8 +10,8 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j "$(nproc)" --target redmill
 out=${1:-out}
 mkdir -p "$out"
-for campaign in datasets/*/campaign.h5; do
-  [ -f "$campaign" ] || continue
-  echo "== redmill campaign summary $campaign"
-  ./build/tools/redmill campaign summary "$campaign"
-done
+echo "== redmill campaign summary datasets/paper_cell/campaign.h5"
+./build/tools/redmill campaign summary datasets/paper_cell/campaign.h5 --out "$out/campaign_summary.json"
+echo "== redmill optimize --out $out"
+./build/tools/redmill optimize --out "$out"
+echo "== results in $out/: plan.csv, gamma_sweep.csv, summary.json, result.h5 and plots"
