@@ -1,5 +1,6 @@
 // `redmill campaign process C.h5 --out P.h5`: records -> FRFs (modal/frf_estimation.hpp, with
-// per-hit acceptance) -> modes (fitting/modal_fit.hpp) for every posture and direction, written
+// per-hit acceptance) -> modes (fitting/modal_fit.hpp) for every posture and direction, through
+// fitting/campaign_processing.hpp (process_campaign), written
 // into a copy of the campaign atomically. Hooks into the `campaign` subcommand of
 // tools/cmd_campaign.cpp without touching it: the registry sets commands up in name order, so
 // "campaign.process" runs after "campaign" and finds it.
@@ -7,14 +8,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 
+#include "fitting/campaign_processing.hpp"
 #include "fitting/modal_fit.hpp"
 #include "modal/campaign_io.hpp"
 #include "modal/frf_estimation.hpp"
@@ -61,7 +60,7 @@ void run(const Args& a) {
   frf_options.reject_bad_hits = !a.keep_bad_hits;
   if (auto valid = frf_options.validate(); !valid) throw CommandError(valid.error().message);
 
-  fitting::FitOptions fit;
+  fitting::FitOptions fit = fitting::CampaignProcessOptions::default_fit_options();
   if (a.method == "lsce") {
     fit.sweep.method = fitting::PoleMethod::kLsce;
   } else if (a.method == "lscf") {
@@ -80,54 +79,28 @@ void run(const Args& a) {
   if (auto valid = fit.validate(); !valid) throw CommandError(valid.error().message);
   if (a.threads < 1) throw CommandError(fmt::format("--threads {}: must be >= 1", a.threads));
 
-  // 1. FRFs and per-hit acceptance (campaign.frfs, campaign.hit_assessments).
-  auto frfs = estimate_campaign_frfs(*campaign, frf_options, terminal_progress_bar("FRFs"));
-  if (!frfs) throw CommandError(a.input + ": " + frfs.error().message);
-  if (frfs->cancelled) throw CommandError("campaign process: cancelled", 1);
+  fitting::CampaignProcessOptions process;
+  process.frf = frf_options;
+  process.fit = fit;
+  process.threads = a.threads;
+  auto processed = fitting::process_campaign(*campaign, process, terminal_progress_bar("process"));
+  if (!processed) throw CommandError(a.input + ": " + processed.error().message);
+  if (processed->cancelled) throw CommandError("campaign process: cancelled", 1);
+  const auto& frfs = processed->frfs;
+  const std::size_t n = processed->fits.size();
 
-  // 2. Modes per posture and direction (independent fits, `threads` workers).
-  const std::size_t n = campaign->frfs.size();
-  std::vector<fitting::FitResult> results(n);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex progress_mutex;
-  const ProgressCallback bar = terminal_progress_bar("modes");
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-      results[i] = fitting::fit_modes(campaign->frfs[i].frf, fit);
-      const std::size_t finished = ++done;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      report(bar, {"posture " + std::to_string(campaign->frfs[i].posture_index), finished, n});
-    }
-  };
-  std::vector<std::thread> pool;
-  const auto workers =
-      std::min<std::size_t>(static_cast<std::size_t>(a.threads), std::max<std::size_t>(n, 1));
-  for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-
-  campaign->modes.clear();
   nlohmann::json failures = nlohmann::json::array();
   nlohmann::json fits = nlohmann::json::array();
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& pf = campaign->frfs[i];
-    const auto& r = results[i];
-    const std::string dir(to_string(pf.frf.response_direction));
-    nlohmann::json f_hz = nlohmann::json::array();
-    if (r.summary.success) {
-      PostureModes pm;
-      pm.posture_index = pf.posture_index;
-      pm.direction = pf.frf.response_direction;
-      pm.modes = r.modes.front();
-      for (const auto& m : pm.modes) f_hz.push_back(m.natural_frequency_hz);
-      campaign->modes.push_back(std::move(pm));
-    } else {
+  for (const auto& r : processed->fits) {
+    const std::string dir(to_string(r.direction));
+    if (!r.summary.success) {
       failures.push_back(
-          {{"posture", pf.posture_index}, {"direction", dir}, {"message", r.summary.message}});
+          {{"posture", r.posture_index}, {"direction", dir}, {"message", r.summary.message}});
     }
-    fits.push_back({{"posture", pf.posture_index},
+    fits.push_back({{"posture", r.posture_index},
                     {"direction", dir},
                     {"success", r.summary.success},
-                    {"f_hz", f_hz},
+                    {"f_hz", r.f_hz},
                     {"synthesis_error",
                      r.summary.synthesis_error.empty() ? 0.0 : r.summary.synthesis_error.front()},
                     {"warnings", r.summary.warnings}});
@@ -140,10 +113,10 @@ void run(const Args& a) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json summary = {{"file", a.out},
-                                  {"frfs", frfs->frfs},
-                                  {"hits_rejected", frfs->hits_rejected},
-                                  {"skipped", frfs->skipped},
-                                  {"mode_sets", campaign->modes.size()},
+                                  {"frfs", frfs.frfs},
+                                  {"hits_rejected", frfs.hits_rejected},
+                                  {"skipped", frfs.skipped},
+                                  {"mode_sets", processed->mode_sets},
                                   {"fit_failures", failures},
                                   {"fits", fits},
                                   {"seconds", seconds}};
@@ -177,7 +150,8 @@ void setup(CLI::App& root) {
   cmd->add_option("--exp-window", a->exp_window, "Exponential window value at the last sample");
   cmd->add_flag("--keep-bad-hits", a->keep_bad_hits, "Average rejected hits too");
   cmd->add_option("--method", a->method, "Pole estimator lsce|lscf")->capture_default_str();
-  cmd->add_option("--band-hz", a->band, "Fit band LO:HI in Hz (default: the whole FRF)");
+  cmd->add_option("--band-hz", a->band,
+                  "Fit band LO:HI in Hz (default 150:1600; 0:0 = the whole FRF)");
   cmd->add_option("--near-hz", a->near, "Modes near F1,F2,... (default: automatic)");
   cmd->add_option("--max-order", a->max_order, "Highest model order")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Fitting threads")->capture_default_str();
