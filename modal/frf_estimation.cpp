@@ -294,6 +294,17 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
     const double denominator = gff[k] * gxx[k];
     frf.coherence[j] = denominator > 0.0 ? std::min(1.0, std::norm(gfx[k]) / denominator) : 0.0;
   }
+  // A bin where the estimator's denominator vanishes (no force energy: G_ff = 0 for H1, G_fx = 0
+  // for H2 / Hv; with an even record a band-limited pulse can have none at Nyquist) gives 0 / 0 =
+  // NaN. Such bins at the top of the grid are dropped, so the grid stays uniform and every value
+  // is finite; an FRF with undefined bins inside its band is left for the fitter to report.
+  Eigen::Index kept = count;
+  while (kept > 0 && !std::isfinite(std::abs(frf.values[kept - 1]))) --kept;
+  if (kept < count) {
+    frf.f_hz.conservativeResize(kept);
+    frf.values.conservativeResize(kept);
+    frf.coherence.conservativeResize(kept);
+  }
   return result;
 }
 

@@ -5,12 +5,15 @@
 //
 // Without --job it runs the bundled synthetic paper-like example: the paper cell of
 // tools/cellsim (ABB IRB 2400 + spindle bracket, the 15 points of Table 1), gamma -45..45 deg,
-// Table 2's cut, and a posture map built from the cell's sampled postures (gamma -40..40 deg in
-// 10 deg steps, as the bundled campaign samples them).
+// Table 2's cut, and the IDW map (power 1, all samples) of the bundled SYNTHETIC campaign
+// datasets/paper_cell/campaign.h5 (gamma -40..40 deg in 10 deg steps), processed on the fly.
+// summary.json "map_source" says which map was used.
 #include <fmt/format.h>
 #include <toml++/toml.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "fitting/campaign_processing.hpp"
 #include "idw/map_file.hpp"
 #include "idw/posture_map.hpp"
 #include "modal/atomic_write.hpp"
@@ -59,6 +63,7 @@ struct OptimizeJob {
   std::vector<planner::ClPoint> path;
   planner::GammaSearchOptions options;
   std::string description;
+  std::string map_source;  // summary.json "map_source": where the map came from
 };
 
 // --- CL path: robot/cl_path.hpp reads APT CLDATA and CSV ---------------------------------------
@@ -145,15 +150,73 @@ void read_gamma_table(const toml::table& root, const std::string& source,
   }
 }
 
-idw::PostureMap map_from_campaign(const std::filesystem::path& file) {
-  const Campaign campaign = unwrap(read_campaign(file));
-  auto samples = idw::samples_from_campaign(campaign, false);
-  if (!samples || samples->empty()) {
-    throw CommandError(file.string() +
-                       ": campaign: no identified modes (process it first with `redmill campaign "
-                       "process`; on-the-fly processing is not available in this build)");
+// A campaign with impact records is processed on the fly (fitting/campaign_processing.hpp,
+// default options: the `redmill campaign process` defaults); one without records uses the modes
+// stored in it. The IDW map follows the paper (power 1, all samples).
+idw::PostureMap map_from_campaign(const std::filesystem::path& file, std::string& source) {
+  Campaign campaign = unwrap(read_campaign(file));
+  std::string how = "stored modes";
+  if (!campaign.records.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto processed = fitting::process_campaign(campaign, fitting::CampaignProcessOptions{},
+                                                     terminal_progress_bar("campaign"));
+    if (!processed) throw CommandError(file.string() + ": " + processed.error().message);
+    if (processed->cancelled) throw CommandError(file.string() + ": processing cancelled", 1);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    how = fmt::format(
+        "processed on the fly: {} FRFs, {} hits rejected, {} of {} fits with modes, {:.1f} s",
+        processed->frfs.frfs, processed->frfs.hits_rejected, processed->mode_sets,
+        processed->fits.size(), seconds);
+    if (!processed->failures.empty()) {
+      const auto& f = processed->failures.front();
+      how += fmt::format("; first failed fit: posture {} {}: {}", f.posture_index,
+                         to_string(f.direction), f.summary.message);
+    }
   }
-  return unwrap(idw::PostureMap::build(std::move(*samples), idw::MapSettings{}));
+  auto samples = idw::samples_from_campaign(campaign, false);
+  if (!samples) throw CommandError(file.string() + ": " + samples.error().message);
+  if (samples->empty()) {
+    throw CommandError(file.string() + ": campaign: no posture with identified x and y modes (" +
+                       how + ")");
+  }
+  source = fmt::format("campaign {} ({}; IDW map of {} postures, power 1, all samples)",
+                       file.string(), how, samples->size());
+  idw::MapSettings settings;
+  settings.method = idw::MapMethod::kIdw;
+  settings.idw.power = 1.0;
+  settings.idw.neighbours = 0;
+  return unwrap(idw::PostureMap::build(std::move(*samples), settings));
+}
+
+// The bundled datasets folder: $REDMILL_DATASETS, else the source tree's datasets/ (a build-tree
+// binary), else <prefix>/share/redmill/datasets beside the executable, else the configured
+// install folder. The first that holds `relative` wins.
+std::filesystem::path find_dataset(const std::filesystem::path& relative) {
+  std::vector<std::filesystem::path> candidates;
+  if (const char* env = std::getenv("REDMILL_DATASETS"); env != nullptr && *env != '\0') {
+    const auto p = std::filesystem::path(env) / relative;
+    if (!std::filesystem::exists(p)) {
+      throw CommandError("REDMILL_DATASETS=" + std::string(env) + ": no " + relative.string());
+    }
+    return p;
+  }
+#ifdef REDMILL_DATASETS_DIR
+  candidates.emplace_back(REDMILL_DATASETS_DIR);
+#endif
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "share" / "redmill" / "datasets");
+#ifdef REDMILL_INSTALLED_DATASETS_DIR
+  candidates.emplace_back(REDMILL_INSTALLED_DATASETS_DIR);
+#endif
+  std::string tried;
+  for (const auto& folder : candidates) {
+    if (std::filesystem::exists(folder / relative)) return folder / relative;
+    tried += (tried.empty() ? "" : ", ") + (folder / relative).string();
+  }
+  throw CommandError("bundled dataset " + relative.string() + " not found (tried " + tried +
+                     "; set REDMILL_DATASETS to the datasets folder)");
 }
 
 OptimizeJob read_job(const std::filesystem::path& file) {
@@ -198,8 +261,12 @@ OptimizeJob read_job(const std::filesystem::path& file) {
   if (map_file.empty() == campaign_file.empty()) {
     throw CommandError(source + ": map / campaign: give exactly one of them");
   }
-  job.map = map_file.empty() ? map_from_campaign(resolve(campaign_file))
-                             : unwrap(idw::read_map(resolve(map_file)));
+  if (map_file.empty()) {
+    job.map = map_from_campaign(resolve(campaign_file), job.map_source);
+  } else {
+    job.map = unwrap(idw::read_map(resolve(map_file).string()));
+    job.map_source = "map " + resolve(map_file).string();
+  }
   const auto* path_table = root["path"].as_table();
   if (path_table == nullptr) throw CommandError(source + ": path: missing [path] table");
   for (const auto& [key, value] : *path_table) {
@@ -238,29 +305,16 @@ OptimizeJob bundled_example() {
     cl.axis = Eigen::Vector3d::UnitZ();
     job.path.push_back(cl);
   }
-  // The map: the cell's ground-truth modes at the sampled postures (gamma -40..40 by 10).
-  std::vector<double> sampled;
-  for (int g = -40; g <= 40; g += 10) sampled.push_back(rad(g));
-  std::vector<idw::ModalSample> samples;
-  for (const auto& point : cell.points) {
-    const auto q = unwrap(cellsim::joint_path(cell, point, sampled));
-    for (const auto& joints : q) {
-      idw::ModalSample sample;
-      sample.posture_index = static_cast<int>(samples.size());
-      for (int j = 0; j < 6; ++j) sample.q_rad[j] = joints[j];
-      const auto truth = cellsim::ground_truth_modes(cell, joints);
-      sample.modes[0] = truth.x;
-      sample.modes[1] = truth.y;
-      samples.push_back(std::move(sample));
-    }
-  }
-  job.map = unwrap(idw::PostureMap::build(std::move(samples), idw::MapSettings{}));
+  // The map: the bundled SYNTHETIC campaign (gamma -40..40 by 10 deg at the 15 points), processed
+  // on the fly.
+  job.map = map_from_campaign(find_dataset(std::filesystem::path("paper_cell") / "campaign.h5"),
+                              job.map_source);
   job.options.gamma_min_rad = cell.gamma_min_rad;
   job.options.gamma_max_rad = cell.gamma_max_rad;
   job.options.gamma_step_rad = rad(5.0);
   job.description =
       "bundled SYNTHETIC paper cell (IRB 2400 + spindle bracket, 15 points of Table 1, IDW map of "
-      "the ground-truth modes at gamma -40..40 by 10 deg)";
+      "the bundled campaign datasets/paper_cell/campaign.h5 processed on the fly)";
   return job;
 }
 
@@ -386,6 +440,15 @@ void setup(CLI::App& root) {
     const auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
     const std::filesystem::path folder(*out);
     unwrap(planner::write_plan_outputs(folder, plan, job.path, job.options));
+    {
+      // Which map the plan used, recorded beside the planner's own summary keys.
+      std::ifstream in(folder / "summary.json");
+      nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+      if (!summary.is_discarded() && summary.is_object()) {
+        summary["map_source"] = job.map_source;
+        unwrap(write_text_atomically(folder / "summary.json", summary.dump(2) + "\n"));
+      }
+    }
     if (!*no_plots && have_gnuplot()) write_plots(folder, job, plan, progress);
     if (!plan.success) {
       throw CommandError(job.description + ": " + plan.message, 1);
