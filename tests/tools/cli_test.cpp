@@ -392,16 +392,17 @@ TEST(Cli, FitRecoversAnAnalyticTwoModeReceptance) {
     const auto& t = kTwoModes[i];
     const double wn = 2 * std::numbers::pi * t.f_hz;
     const double wd = wn * std::sqrt(1 - t.zeta * t.zeta);
-    EXPECT_NEAR(m.at("f_hz").get<double>() / t.f_hz, 1.0, 1e-3) << m.dump();
-    EXPECT_NEAR(m.at("zeta").get<double>() / t.zeta, 1.0, 1e-3) << m.dump();
-    EXPECT_NEAR(m.at("modal_mass_kg").get<double>() / t.mass_kg, 1.0, 1e-3) << m.dump();
-    EXPECT_NEAR(m.at("stiffness_n_per_m").get<double>() / (t.mass_kg * wn * wn), 1.0, 1e-3)
+    EXPECT_NEAR(m.at("f_hz").get<double>() / t.f_hz, 1.0, 1e-6) << m.dump();
+    EXPECT_NEAR(m.at("zeta").get<double>() / t.zeta, 1.0, 1e-6) << m.dump();
+    EXPECT_NEAR(m.at("modal_mass_kg").get<double>() / t.mass_kg, 1.0, 1e-6) << m.dump();
+    EXPECT_NEAR(m.at("stiffness_n_per_m").get<double>() / (t.mass_kg * wn * wn), 1.0, 1e-6)
         << m.dump();
     // A = 1 / (2 i m w_d) = -i / (2 m w_d) (DESIGN.md, Eqs. 7-9).
     const auto& res = m.at("residue");
     ASSERT_EQ(res.size(), 2u);
     const double a = 1.0 / (2 * t.mass_kg * wd);
-    EXPECT_NEAR(std::hypot(res[0].get<double>(), res[1].get<double>()) / a, 1.0, 1e-3);
+    EXPECT_NEAR(res[0].get<double>() / a, 0.0, 1e-6);
+    EXPECT_NEAR(res[1].get<double>() / a, -1.0, 1e-6);
   }
   expect_no_temporaries(tmp.path());
 }
