@@ -15,6 +15,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("redmill ") + std::string(redmill::version()));
   app.require_subcommand(1);
   redmill::cli::setup_all_commands(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string name = argv[1];
+    const auto known =
+        app.get_subcommands([&name](CLI::App* sub) { return sub->get_name() == name; });
+    if (known.empty()) {
+      std::cerr << "redmill: unknown subcommand '" << name << "' (see redmill --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

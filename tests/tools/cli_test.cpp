@@ -183,9 +183,7 @@ TEST(Cli, VersionHelpAndUnknownSubcommand) {
   EXPECT_FALSE(unknown.err.empty());
 }
 
-// DISABLED: INTERFACE.md wants the message to name the value at fault; `redmill no-such-command`
-// exits 106 with "A subcommand is required" (CLI11's message), which does not name it.
-TEST(Cli, DISABLED_UnknownSubcommandIsNamed) {
+TEST(Cli, UnknownSubcommandIsNamed) {
   TemporaryFolder tmp;
   const CliRun unknown = redmill(tmp.path(), {"no-such-command"});
   EXPECT_NE(unknown.exit_code, 0) << describe(unknown);
