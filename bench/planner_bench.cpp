@@ -8,6 +8,8 @@
 //   build-*/bench/redmill_planner_bench --benchmark_filter=Path1000
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <cmath>
 
 #include "cellsim/paper_cell.hpp"
@@ -42,6 +44,7 @@ stability::MillingJob paper_cut() {
 struct Setup {
   cellsim::PaperCell cell = cell_without_spindle_mode();
   idw::PostureMap map;
+  idw::PostureMap gp_map;  // the same samples, GP
   std::vector<planner::ClPoint> path;
 };
 
@@ -77,6 +80,9 @@ Setup& setup() {
         samples.push_back(sample);
       }
     }
+    idw::MapSettings gp;
+    gp.method = idw::MapMethod::kGaussianProcess;
+    out.gp_map = *idw::PostureMap::build(samples, gp);
     out.map = *idw::PostureMap::build(std::move(samples), idw::MapSettings{});
     // 1000 CL points: a raster of slots over the paper's test area.
     for (int i = 0; i < 1000; ++i) {
@@ -119,6 +125,59 @@ void run(benchmark::State& state, int points, int threads) {
       benchmark::Counter(points * 19.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// CPU time of the calling thread (one planner thread: every node is evaluated on it), robust to
+// the machine's other load.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Uncertainty to the decision (issue 17): the GP map's plan without draws (today's plan) and with
+// 32 joint posterior draws per node, one after the other in the same run, on one thread; counter
+// `time_ratio` = with / without in thread CPU time (target <= 3).
+void Path100GpUncertaintyRatio(benchmark::State& state) {
+  auto& s = setup();
+  planner::PlannerInputs inputs;
+  inputs.robot = &s.cell.robot;
+  inputs.path.assign(s.path.begin(), s.path.begin() + 100);
+  inputs.job = paper_cut();
+  inputs.modes = planner::modes_from_map(s.gp_map);
+  inputs.reach = planner::reach_from_map(s.gp_map);
+  inputs.response = planner::dynamic_response_evaluator();
+  planner::GammaSearchOptions options;
+  options.threads = 1;
+  options.extrapolation = planner::Extrapolation::kFlag;
+  double seconds[2] = {0.0, 0.0};
+  int solved = 0, screened = 0, competing = 0;
+  for (auto _ : state) {
+    for (int with = 0; with < 2; ++with) {
+      if (with == 1) inputs.mode_draws = planner::mode_draws_from_map(s.gp_map, 32);
+      const double start = thread_cpu_seconds();
+      const auto plan = planner::plan_gamma(inputs, options);
+      seconds[with] = thread_cpu_seconds() - start;
+      if (!plan || !plan->success) {
+        state.SkipWithError(plan ? plan->message.c_str() : plan.error().message.c_str());
+        return;
+      }
+      if (with == 0) continue;
+      for (const auto& row : plan->candidates) {
+        for (const auto& c : row) {
+          if (c.stability_draws_evaluated == 32) ++solved;
+          if (c.stability_draws_evaluated > 0 && c.stability_draws_evaluated < 32) ++screened;
+          if (c.objective_draws > 0) ++competing;
+        }
+      }
+    }
+  }
+  state.counters["cpu_seconds_point_values"] = seconds[0];
+  state.counters["cpu_seconds_32_draws"] = seconds[1];
+  state.counters["time_ratio"] = seconds[1] / seconds[0];
+  state.counters["nodes_all_draws_solved"] = solved;
+  state.counters["nodes_screened"] = screened;
+  state.counters["nodes_objective_drawn"] = competing;
+}
+
 // Baseline: one thread on a 100-point path (same per-node work), for the threading ratio.
 void Path100OneThread(benchmark::State& state) { run(state, 100, 1); }
 void Path100TwoThreads(benchmark::State& state) { run(state, 100, 2); }
@@ -126,6 +185,7 @@ void Path1000TwoThreads(benchmark::State& state) { run(state, 1000, 2); }
 
 BENCHMARK(Path100OneThread)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(Path100TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(Path100GpUncertaintyRatio)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(Path1000TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace

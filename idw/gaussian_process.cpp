@@ -353,4 +353,15 @@ std::vector<double> GaussianProcess::leave_one_out_means() const {
   return out;
 }
 
+std::vector<double> GaussianProcess::leave_one_out_stds() const {
+  const int n = static_cast<int>(x_.rows());
+  Eigen::MatrixXd inverse_factor = Eigen::MatrixXd::Identity(n, n);
+  cholesky_.triangularView<Eigen::Lower>().solveInPlace(inverse_factor);
+  std::vector<double> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    out[static_cast<std::size_t>(i)] = scale_ / std::sqrt(inverse_factor.col(i).squaredNorm());
+  }
+  return out;
+}
+
 }  // namespace redmill::idw

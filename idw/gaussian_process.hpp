@@ -89,6 +89,9 @@ class GaussianProcess {
   // units of y as given (Rasmussen & Williams 2006, Eq. 5.12: mu_-i = y_i - [K^-1 y]_i /
   // [K^-1]_ii): the exact held-out prediction of each sample, from one factorisation.
   std::vector<double> leave_one_out_means() const;
+  // Their predictive standard deviations (observation noise included), units of y: s sqrt(1 /
+  // [K^-1]_ii) (same reference).
+  std::vector<double> leave_one_out_stds() const;
 
   const GpHyperparameters& hyperparameters() const { return hyper_; }
   int samples() const { return static_cast<int>(x_.rows()); }

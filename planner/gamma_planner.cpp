@@ -12,6 +12,8 @@
 #include "modal/constants.hpp"
 #include "planner/cutting_frame.hpp"
 #include "planner/internal/layered_path.hpp"
+#include "planner/internal/node_uncertainty.hpp"
+#include "planner/internal/point_cut.hpp"
 #include "robot/branch_selection.hpp"
 #include "robot/cl_path.hpp"
 #include "robot/gamma_grid.hpp"
@@ -118,21 +120,6 @@ void sweep_kinematics(const PlannerInputs& inputs, const GammaSearchOptions& opt
   }
 }
 
-// The cut of one point: its frame and, when its FEDRAT is given, its feed per tooth.
-struct PointCut {
-  CuttingFrame frame;
-  stability::MillingJob job;
-};
-
-PointCut point_cut(const PlannerInputs& inputs, const ClPoint& point) {
-  PointCut cut{cutting_frame(*inputs.robot, point), inputs.job};
-  const double tooth_rate_hz = inputs.job.tool.teeth * inputs.job.cut.spindle_rpm / 60.0;
-  if (point.feed_m_per_s > 0.0 && tooth_rate_hz > 0.0) {
-    cut.job.cut.feed_per_tooth_m = point.feed_m_per_s / tooth_rate_hz;
-  }
-  return cut;
-}
-
 // Notes gathered by the worker threads, once each, handed out in path order (then by text) so
 // that the outputs do not depend on the thread schedule.
 class NoteSet {
@@ -205,7 +192,16 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
   }
   candidate.spectral_radius = sdm->spectral_radius;
   candidate.stable = sdm->spectral_radius < 1.0;
-  if (!candidate.stable) {
+  if (inputs.mode_draws && options.uncertainty_draws > 0) {
+    if (auto drawn = evaluate_stability_draws(inputs.mode_draws, cut.frame, cut.job, options,
+                                              workspace, candidate);
+        !drawn) {
+      candidate.reason = Constraint::kModel;
+      candidate.detail = drawn.error().message;
+      return;
+    }
+  }
+  if (!candidate.stable || !probably_stable(candidate, options)) {
     candidate.reason = Constraint::kUnstable;
     return;
   }
@@ -402,6 +398,18 @@ Expected<void> GammaSearchOptions::check() const {
   if (!(max_map_relative_sd > 0.0) || !std::isfinite(max_map_relative_sd)) {
     return bad("gamma.max_map_relative_sd", max_map_relative_sd, "must be finite and > 0");
   }
+  if (uncertainty_draws != 0 &&
+      (uncertainty_draws < 2 || uncertainty_draws > kMaxUncertaintyDraws)) {
+    return bad("gamma.uncertainty_draws", uncertainty_draws,
+               "must be 0 (off) or in [2, " + std::to_string(kMaxUncertaintyDraws) + "]");
+  }
+  if (!(min_stability_probability > 0.0 && min_stability_probability < 1.0)) {
+    return bad("gamma.min_stability_probability", min_stability_probability, "must be in (0, 1)");
+  }
+  if (!(objective_quantile == 0.0 || (objective_quantile >= 0.5 && objective_quantile < 1.0))) {
+    return bad("gamma.objective_quantile", objective_quantile,
+               "must be 0 (the mean) or in [0.5, 1)");
+  }
   if (!reference_q.allFinite()) return fail("reference_q: must be finite");
   return stability::check(sdm);
 }
@@ -460,6 +468,8 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
       plan.message = "cancelled";
       return plan;
     }
+    plan.uncertainty = inputs.mode_draws && options.uncertainty_draws > 0;
+    if (plan.uncertainty) draw_objectives(inputs, options, plan);
   } else {
     plan.threads = 1;
     for (auto& row : plan.candidates) {
@@ -478,6 +488,7 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
     for (int g = 0; g < n_gamma; ++g) {
       point.removed[static_cast<int>(row[g].reason)] += row[g].feasible() ? 0 : 1;
       plan.extrapolated_nodes += row[g].extrapolated ? 1 : 0;
+      plan.low_probability_nodes += row[g].reason == Constraint::kUnstable && row[g].stable ? 1 : 0;
       if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
     }
     point.per_point_best = per_point_best(row);

@@ -45,7 +45,8 @@ enum class Constraint {
   kJointLimits,  // solutions exist, none within the joint limits
   kSingular,     // the in-limit solutions are all within the singularity margin
   kModel,        // the modal map could not predict modes at the posture
-  kUnstable,     // spectral radius >= 1 at the requested depth
+  kUnstable,     // spectral radius >= 1 at the requested depth, or (with draws) the stability
+                 // probability below GammaSearchOptions::min_stability_probability
   kResponse,     // the dynamic response could not be computed
   // The map's prediction at the posture is an extrapolation (GammaSearchOptions::extrapolation =
   // kRefuse). Checked after kModel, before kUnstable; last in the enum so that the codes of the
@@ -79,6 +80,12 @@ struct MapReach {
   double relative_sd = std::numeric_limits<double>::quiet_NaN();
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
+
+// Joint draws of the tool-tip modes at a joint vector from the map's posterior (base frame, as
+// ModesAtPosture), the same number at every posture, reproducibly (planner_models.hpp:
+// mode_draws_from_map); must be thread-safe. Empty for a map without predictive variance (IDW).
+using ModeDrawsAtPosture =
+    std::function<Expected<std::vector<stability::ToolTipModes>>(const robot::JointVector&)>;
 
 // What the planner does with a node whose prediction is an extrapolation (far from every
 // sample, or GP relative sd above GammaSearchOptions::max_map_relative_sd).
@@ -116,6 +123,15 @@ struct GammaSearchOptions {
   Extrapolation extrapolation = Extrapolation::kRefuse;
   // A GP prediction whose largest relative sd exceeds this is an extrapolation too (> 0).
   double max_map_relative_sd = 0.25;
+  // Uncertainty to the decision (PlannerInputs::mode_draws, planner/node_uncertainty.hpp): joint
+  // posterior draws of the modes per node (0 = off; else >= 2, at most kMaxUncertaintyDraws).
+  int uncertainty_draws = 32;
+  // A node is feasible only if the fraction of its draws with rho < 1 is at least this, in (0, 1).
+  double min_stability_probability = 0.95;
+  // What the plan minimises at a node with draws: 0 = the mean objective over the stable draws;
+  // in [0.5, 1): that upper quantile of it.
+  double objective_quantile = 0.0;
+  static constexpr int kMaxUncertaintyDraws = 1024;
 
   Expected<void> check() const;  // names the option and the value at fault
   std::vector<double> gamma_grid() const;
@@ -147,6 +163,17 @@ struct GammaCandidate {
   double map_nearest_sample_distance_rad = std::numeric_limits<double>::quiet_NaN();
   double map_relative_sd = std::numeric_limits<double>::quiet_NaN();
   bool extrapolated = false;  // far from every sample or relative sd above the limit
+  // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
+  // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
+  // the objective's mean and sd over the stable draws (computed for the nodes that compete for
+  // their point's optimum only).
+  double spectral_radius_mean = std::numeric_limits<double>::quiet_NaN();
+  double stability_probability = std::numeric_limits<double>::quiet_NaN();
+  double objective_mean = std::numeric_limits<double>::quiet_NaN();
+  double objective_sd = std::numeric_limits<double>::quiet_NaN();
+  int stability_draws_evaluated = 0;  // SDM solves of draws (the others were screened)
+  int objective_draws = 0;            // stable draws whose response was computed
+  std::vector<bool> draw_stable;      // per draw: rho < 1 (empty: no draws)
 
   bool feasible() const { return reason == Constraint::kOk; }
 };
@@ -188,6 +215,11 @@ struct GammaPlan {
   // single point.
   std::vector<std::string> notes;
   int extrapolated_nodes = 0;  // nodes with GammaCandidate::extrapolated (refused or flagged)
+  // Uncertainty: whether the nodes were drawn from the map's posterior (false: point values, e.g.
+  // an IDW map), and the nodes removed because their stability probability was below the minimum
+  // (their point prediction was stable; reason kUnstable).
+  bool uncertainty = false;
+  int low_probability_nodes = 0;
 
   std::string brief_report() const;
 };
@@ -203,6 +235,7 @@ struct PlannerInputs {
   ModesAtPosture modes;               // required when options.dynamics
   ResponseEvaluatorFactory response;  // required when options.dynamics
   ReachAtPosture reach;               // optional: no extrapolation check without it
+  ModeDrawsAtPosture mode_draws;      // optional: no uncertainty without it (point values)
 };
 
 // Errors: invalid options or inputs (named). Infeasible jobs are plans with success = false.

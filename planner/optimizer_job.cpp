@@ -82,6 +82,19 @@ FileSchema make_schema() {
             .positive()
             .doc("GP map: a node whose largest relative predictive sd exceeds this is beyond the "
                  "map's reach"),
+        K("uncertainty_draws", KeyType::kInteger)
+            .fallback(std::to_string(g.uncertainty_draws))
+            .at_least(0)
+            .at_most(GammaSearchOptions::kMaxUncertaintyDraws)
+            .doc("GP map: joint posterior draws of the modes per node (0 = off; else >= 2)"),
+        K("min_stability_probability", KeyType::kReal)
+            .fallback(message_number(g.min_stability_probability))
+            .doc("GP map: least fraction of a node's draws with rho < 1 for it to be feasible, "
+                 "in (0, 1)"),
+        K("objective_quantile", KeyType::kReal)
+            .fallback(message_number(g.objective_quantile))
+            .doc("GP map: what the plan minimises, 0 = the mean objective over the draws, in "
+                 "[0.5, 1) = that upper quantile"),
         K("dynamics", KeyType::kBoolean)
             .fallback("true")
             .doc("false: kinematics only (no map, no cut tables needed)")}},
@@ -120,6 +133,11 @@ Expected<void> read_gamma(const TomlTable& t, GammaSearchOptions& o) {
   if (!weight) return tl::unexpected(weight.error());
   if (*weight) o.joint_jump_weight_per_rad = rad_to_deg(**weight);
   if (auto ok = assign(t.real("max_map_relative_sd"), o.max_map_relative_sd); !ok) return ok;
+  for (auto ok : {assign(t.integer("uncertainty_draws"), o.uncertainty_draws),
+                  assign(t.real("min_stability_probability"), o.min_stability_probability),
+                  assign(t.real("objective_quantile"), o.objective_quantile)}) {
+    if (!ok) return ok;
+  }
   auto extrapolation = t.text("extrapolation");
   if (!extrapolation) return tl::unexpected(extrapolation.error());
   if (*extrapolation) {

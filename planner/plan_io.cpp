@@ -77,7 +77,9 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
   out << "point_id,gamma_deg,feasible,reason,spectral_radius,stable,dri_um,q1_deg,q2_deg,q3_deg,"
          "q4_deg,q5_deg,q6_deg,dri_literal,sle_up_um,sle_down_um,ra_um,rz_um,objective,"
          "kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch"
-      << kPathColumns << ",nearest_sample_distance_deg,map_relative_sd,extrapolated\n";
+      << kPathColumns
+      << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
+         "stability_probability,objective_mean,objective_sd\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -98,8 +100,10 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       // The map's reach (empty where the map was not asked).
       const bool reached = std::isfinite(c.map_nearest_sample_distance_rad);
       out << ',' << number(rad_to_deg(c.map_nearest_sample_distance_rad)) << ','
-          << number(c.map_relative_sd) << ',' << (reached ? format_bool(c.extrapolated) : "")
-          << '\n';
+          << number(c.map_relative_sd) << ',' << (reached ? format_bool(c.extrapolated) : "");
+      // Uncertainty (empty without draws: an IDW map, or a node not evaluated).
+      out << ',' << number(c.spectral_radius_mean) << ',' << number(c.stability_probability) << ','
+          << number(c.objective_mean) << ',' << number(c.objective_sd) << '\n';
     }
   }
   return out.str();
@@ -173,6 +177,11 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["extrapolation"] = to_string(options.extrapolation);
   root["max_map_relative_sd"] = options.max_map_relative_sd;
   root["extrapolated_nodes"] = plan.extrapolated_nodes;
+  root["uncertainty"] = plan.uncertainty ? "gp_posterior_draws" : "none";
+  root["uncertainty_draws"] = plan.uncertainty ? options.uncertainty_draws : 0;
+  root["min_stability_probability"] = options.min_stability_probability;
+  root["objective_quantile"] = options.objective_quantile;
+  root["low_probability_nodes"] = plan.low_probability_nodes;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;
   root["message"] = plan.message;
@@ -226,6 +235,12 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
       entry["dri_um"] = json_number(dri_of(c));
       entry["spectral_radius"] = json_number(c.spectral_radius);
       entry["stability_margin"] = json_number(1.0 - c.spectral_radius);
+      // Present only where computed (a GP map's draws).
+      if (std::isfinite(c.stability_probability)) {
+        entry["stability_probability"] = c.stability_probability;
+      }
+      if (std::isfinite(c.objective_mean)) entry["objective_mean"] = c.objective_mean;
+      if (std::isfinite(c.objective_sd)) entry["objective_sd"] = c.objective_sd;
       entry["joint_jump_deg"] = rad_to_deg(point.joint_jump_rad);
       std::vector<double> q(6);
       for (int j = 0; j < 6; ++j) q[j] = rad_to_deg(c.q[j]);

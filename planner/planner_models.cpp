@@ -2,6 +2,8 @@
 
 #include <memory>
 
+#include "idw/posterior_draws.hpp"
+
 namespace redmill::planner {
 
 ModesAtPosture modes_from_map(const idw::PostureMap& map) {
@@ -27,6 +29,22 @@ ReachAtPosture reach_from_map(const idw::PostureMap& map) {
       reach.relative_sd = prediction.max_relative_std;
     }
     return reach;
+  };
+}
+
+ModeDrawsAtPosture mode_draws_from_map(const idw::PostureMap& map, int draws) {
+  auto sampler = idw::PosteriorSampler::make(map, draws);
+  if (!sampler) return {};
+  auto shared = std::make_shared<const idw::PosteriorSampler>(std::move(*sampler));
+  return [shared](const robot::JointVector& q) -> Expected<std::vector<stability::ToolTipModes>> {
+    std::vector<stability::ToolTipModes> out;
+    for (auto& draw : shared->draw(q)) {
+      stability::ToolTipModes modes;
+      modes.x = std::move(draw[0]);
+      modes.y = std::move(draw[1]);
+      out.push_back(std::move(modes));
+    }
+    return out;
   };
 }
 

@@ -14,6 +14,11 @@ ModesAtPosture modes_from_map(const idw::PostureMap& map);
 // The map's reach at q: nearest-sample distance, far flag and (GP) largest relative sd.
 ReachAtPosture reach_from_map(const idw::PostureMap& map);
 
+// Joint posterior draws of the modes at q (idw/posterior_draws.hpp: `draws` per posture, the same
+// standard normals at every posture). Empty for a map without predictive variance (IDW): the
+// planner then uses the point values.
+ModeDrawsAtPosture mode_draws_from_map(const idw::PostureMap& map, int draws);
+
 // One stability::dynamic_response call per (point, gamma), with one workspace per thread.
 ResponseEvaluatorFactory dynamic_response_evaluator(
     const stability::DynamicResponseOptions& options = {});

@@ -88,7 +88,13 @@ void setup(CLI::App& root) {
     if (*no_smooth) job.options.smooth = false;
     const planner::PlannerInputs inputs = planner_inputs(run);
     const auto progress = terminal_progress_bar("optimize");
-    const auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    if (run.map && job.options.dynamics && job.options.uncertainty_draws > 0 && !plan.uncertainty) {
+      plan.notes.push_back(
+          "the map gives no predictive variance (IDW): stability and objective are the point "
+          "values, no stability_probability (gamma.min_stability_probability and "
+          "gamma.objective_quantile do not apply)");
+    }
     if (plan.extrapolated_nodes > 0) {
       std::fprintf(
           stderr,

@@ -149,6 +149,9 @@ planner::PlannerInputs planner_inputs(const OptimizeRun& run) {
     inputs.modes = planner::modes_from_map(*run.map);
     inputs.response = planner::dynamic_response_evaluator(job.cut.response);
     inputs.reach = planner::reach_from_map(*run.map);
+    if (job.options.uncertainty_draws > 0) {
+      inputs.mode_draws = planner::mode_draws_from_map(*run.map, job.options.uncertainty_draws);
+    }
   }
   return inputs;
 }

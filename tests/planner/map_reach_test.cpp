@@ -158,7 +158,9 @@ TEST(MapReach, ANodeSixtyDegreesFromEverySampleIsRefusedOrFlagged) {
         header.find(",feed_mm_per_s,nearest_sample_distance_deg,map_relative_sd,extrapolated"),
         std::string::npos)
         << header;
-    EXPECT_EQ(header.rfind(",extrapolated"), header.size() - 13);
+    EXPECT_NE(header.find(",extrapolated,spectral_radius_mean,stability_probability,"
+                          "objective_mean,objective_sd"),
+              std::string::npos);
     const std::string summary = summary_json(*plan, inputs.path, options);
     EXPECT_NE(summary.find("\"extrapolated_nodes\": " + std::to_string(plan->extrapolated_nodes)),
               std::string::npos);

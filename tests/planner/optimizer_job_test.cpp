@@ -122,7 +122,8 @@ TEST(OptimizerJob, ErrorsNameFileKeyAndValue) {
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "treads = 3")),
             "job.toml: gamma.treads = 3: unknown key (valid keys of [gamma]: min_deg, max_deg, "
             "step_deg, objective, smooth, joint_jump_weight_per_deg, max_joint_jump_deg, threads, "
-            "extrapolation, max_map_relative_sd, dynamics)");
+            "extrapolation, max_map_relative_sd, uncertainty_draws, min_stability_probability, "
+            "objective_quantile, dynamics)");
   EXPECT_EQ(
       error_of(replaced(t, "[path]\ncl_file", "[path]\nfile")).rfind("job.toml: path.file = ", 0),
       0u);
