@@ -226,24 +226,29 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
 
 bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options, GammaPlan& plan,
                     const ProgressCallback& progress) {
-  std::vector<GammaCandidate*> work;
   std::vector<PointCut> cuts;
+  std::size_t node_count = 0;
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     cuts.push_back(plan.path[p].cutting() ? point_cut(inputs, plan.path[p])
                                           : PointCut{CuttingFrame{}, inputs.job});
     for (auto& candidate : plan.candidates[p]) {
       if (!candidate.has_q) continue;
       if (plan.path[p].cutting()) {
-        work.push_back(&candidate);
+        ++node_count;
       } else {
         candidate.objective = 0.0;  // a non-cutting move: kinematics only
       }
     }
   }
+  // The unit of work is a chunk of consecutive points (node_chunks): a worker evaluates a whole
+  // chunk in path order, so what one node may borrow from its neighbour stays inside the chunk
+  // and the results do not depend on the number of threads.
+  const std::vector<PointRange> chunks =
+      node_chunks(static_cast<int>(plan.candidates.size()), options.chunk_points);
   NoteSet notes;
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(work.size())));
+  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(chunks.size())));
   plan.threads = threads;
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
@@ -254,16 +259,21 @@ bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& optio
     const ResponseEvaluator response = inputs.response();
     for (;;) {
       if (stop.load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= work.size()) return;
-      GammaCandidate& candidate = *work[i];
-      const auto p = static_cast<std::size_t>(candidate.point);
-      evaluate_dynamics(inputs, cuts[p], plan.path[p], options, workspace, response, notes,
-                        candidate);
-      const std::size_t finished = done.fetch_add(1) + 1;
-      if (thread == 0 || finished == work.size()) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!report(progress, {"gamma sweep", finished, work.size()})) stop.store(true);
+      const std::size_t c = next.fetch_add(1);
+      if (c >= chunks.size()) return;
+      for (int p = chunks[c].begin; p < chunks[c].end && !stop.load(); ++p) {
+        const auto point = static_cast<std::size_t>(p);
+        if (!plan.path[point].cutting()) continue;
+        for (auto& candidate : plan.candidates[point]) {
+          if (!candidate.has_q) continue;
+          evaluate_dynamics(inputs, cuts[point], plan.path[point], options, workspace, response,
+                            notes, candidate);
+          const std::size_t finished = done.fetch_add(1) + 1;
+          if (thread == 0 || finished == node_count) {
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            if (!report(progress, {"gamma sweep", finished, node_count})) stop.store(true);
+          }
+        }
       }
     }
   };
@@ -399,6 +409,7 @@ Expected<void> GammaSearchOptions::check() const {
     return bad("gamma.max_joint_jump_deg", rad_to_deg(max_joint_jump_rad), "must be > 0");
   }
   if (threads < 0) return bad("gamma.threads", threads, "must be >= 0 (0 = all cores)");
+  if (chunk_points < 1) return bad("gamma.chunk_points", chunk_points, "must be >= 1");
   if (!(max_map_relative_sd > 0.0) || !std::isfinite(max_map_relative_sd)) {
     return bad("gamma.max_map_relative_sd", max_map_relative_sd, "must be finite and > 0");
   }
@@ -408,6 +419,14 @@ Expected<void> GammaSearchOptions::check() const {
 
 std::vector<double> GammaSearchOptions::gamma_grid() const {
   return robot::GammaRange{gamma_min_rad, gamma_max_rad, gamma_step_rad}.values();
+}
+
+std::vector<PointRange> node_chunks(int point_count, int chunk_points) {
+  std::vector<PointRange> chunks;
+  const int size = std::max(1, chunk_points);
+  for (int begin = 0; begin < point_count; begin += size)
+    chunks.push_back({begin, std::min(point_count, begin + size)});
+  return chunks;
 }
 
 std::string GammaPlan::brief_report() const {

@@ -112,6 +112,9 @@ struct GammaSearchOptions {
   stability::SdmOptions sdm;
   // Worker threads over (point, gamma) nodes; 0 = std::thread::hardware_concurrency().
   int threads = 0;
+  // Points per unit of work of the dynamics sweep (node_chunks); the results do not depend on
+  // the thread count for a given value.
+  int chunk_points = 16;
   // Nodes beyond the map's reach: removed (kRefuse, reason kExtrapolated) or kept and flagged.
   Extrapolation extrapolation = Extrapolation::kRefuse;
   // A GP prediction whose largest relative sd exceeds this is an extrapolation too (> 0).
@@ -120,6 +123,15 @@ struct GammaSearchOptions {
   Expected<void> check() const;  // names the option and the value at fault
   std::vector<double> gamma_grid() const;
 };
+
+// A range [begin, end) of path points.
+struct PointRange {
+  int begin = 0;
+  int end = 0;
+};
+// The dynamics sweep's units of work: consecutive points, chunk_points at a time (the last chunk
+// may be shorter). Every node of a chunk is evaluated by one worker in path order.
+std::vector<PointRange> node_chunks(int point_count, int chunk_points);
 
 // One (point, gamma) node of the sweep.
 struct GammaCandidate {

@@ -151,6 +151,52 @@ TEST(GammaPlanner, KinematicsOnlyPlanRespectsTheJumpBound) {
       << blocked->message;
 }
 
+TEST(GammaPlanner, NodeChunksCoverThePathInOrder) {
+  for (int points : {0, 1, 5, 16, 17, 100}) {
+    for (int size : {1, 3, 16, 200}) {
+      const auto chunks = node_chunks(points, size);
+      int next = 0;
+      for (const auto& chunk : chunks) {
+        EXPECT_EQ(chunk.begin, next);
+        EXPECT_GT(chunk.end, chunk.begin);
+        EXPECT_LE(chunk.end - chunk.begin, size);
+        next = chunk.end;
+      }
+      EXPECT_EQ(next, points) << points << " points, chunks of " << size;
+    }
+  }
+}
+
+// The sweep's results do not depend on the thread count or on how the points are chunked.
+TEST(GammaPlanner, SweepIsIndependentOfThreadsAndChunks) {
+  const auto cell = cellsim::paper_cell();
+  PlannerInputs inputs = cell_inputs(cell, 3);
+  GammaSearchOptions options;
+  options.gamma_step_rad = rad(15.0);
+  options.threads = 1;
+  options.chunk_points = 1;
+  const auto serial = plan_gamma(inputs, options);
+  options.threads = 2;
+  options.chunk_points = 2;
+  const auto parallel = plan_gamma(inputs, options);
+  ASSERT_TRUE(serial && parallel);
+  ASSERT_TRUE(serial->success && parallel->success);
+  for (std::size_t p = 0; p < serial->candidates.size(); ++p) {
+    EXPECT_EQ(serial->points[p].chosen, parallel->points[p].chosen);
+    for (std::size_t g = 0; g < serial->candidates[p].size(); ++g) {
+      const auto& a = serial->candidates[p][g];
+      const auto& b = parallel->candidates[p][g];
+      EXPECT_EQ(a.reason, b.reason);
+      if (std::isfinite(a.spectral_radius)) {
+        EXPECT_EQ(a.spectral_radius, b.spectral_radius);
+      }
+      if (std::isfinite(a.objective)) {
+        EXPECT_EQ(a.objective, b.objective);
+      }
+    }
+  }
+}
+
 // End to end on the synthetic cell's ground-truth dynamics at the paper's cut: per-point plan =
 // argmin of the objective over the stable, feasible gamma of the sweep; stable <=> rho < 1; the
 // spectral radius agrees with an independent SDM run; the smoothed plan keeps the bound.
