@@ -142,6 +142,32 @@ TEST(OptimizerJob, ErrorsNameFileKeyAndValue) {
             std::string::npos);
 }
 
+TEST(OptimizerJob, UncertaintyKeysAreReadAndCheckedNamingFileKeyAndValue) {
+  const std::string t = every_key_job();
+  auto job = parse(replaced(t, "threads = 3",
+                            "threads = 3\nuncertainty_draws = 64\nmin_stability_probability = "
+                            "0.9\nobjective_quantile = 0.8"));
+  ASSERT_TRUE(job) << job.error().message;
+  EXPECT_EQ(job->options.uncertainty_draws, 64);
+  EXPECT_EQ(job->options.min_stability_probability, 0.9);
+  EXPECT_EQ(job->options.objective_quantile, 0.8);
+  auto defaults = parse(t);
+  ASSERT_TRUE(defaults);
+  EXPECT_EQ(defaults->options.uncertainty_draws, 32);
+  EXPECT_EQ(defaults->options.min_stability_probability, 0.95);
+  EXPECT_EQ(defaults->options.objective_quantile, 0.0);
+  for (const char* bad : {"0", "1", "1.5", "-0.1"}) {
+    EXPECT_EQ(
+        error_of(replaced(t, "threads = 3",
+                          std::string("threads = 3\nmin_stability_probability = ") + bad)),
+        std::string("job.toml: gamma.min_stability_probability = ") + bad + ": must be in (0, 1)");
+  }
+  EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nobjective_quantile = 0.2")),
+            "job.toml: gamma.objective_quantile = 0.2: must be 0 (the mean) or in [0.5, 1)");
+  EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nuncertainty_draws = 1")),
+            "job.toml: gamma.uncertainty_draws = 1: must be 0 (off) or in [2, 1024]");
+}
+
 TEST(OptimizerJob, ModesAreForbidden) {
   const std::string with_modes = every_key_job() +
                                  "\n[[modes.x]]\nf_hz = 300.0\nzeta = 0.04\n"
