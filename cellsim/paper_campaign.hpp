@@ -37,9 +37,11 @@ struct PaperCampaignOptions {
   int bad_hit_every = 5;
   // Record every hit with a triaxial accelerometer: besides the driving point, the responses in
   // the two other base axes (one more record each, same hit_index), so processing gives cross
-  // FRFs. Their mode-shape ratios come from the cell's ground truth: a mode of the x set has no y
-  // or z component and vice versa, so the cross channels hold sensor noise only (their truth is
-  // H_xy = 0). The driving-point records are the same as without the option.
+  // FRFs. Their mode-shape ratios come from the cell's ground truth. Diagonal cell: a mode of the
+  // x set has no y or z component and vice versa, so the cross channels hold sensor noise only
+  // (their truth is H_xy = 0). Oriented cell: the ratios of the modes' base-frame shapes (z: 0),
+  // so H_xy = H_yx = sum u_x u_y / k (...). The driving-point records are the same as without
+  // the option.
   bool triaxial = false;
   // When not empty: exactly these postures, in this order, instead of point_ids x the gamma grid
   // (each must be finite and within the cell robot's joint limits).

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "cellsim/impact_simulator.hpp"
@@ -51,6 +52,10 @@ bool nearest(const std::vector<robot::JointVector>& qs, const robot::JointVector
 }
 
 }  // namespace
+
+const char* to_string(CellModel model) {
+  return model == CellModel::kOriented ? "oriented" : "diagonal";
+}
 
 Eigen::Isometry3d bracket_transform(const SpindleBracket& b) {
   const Eigen::Matrix3d rz_psi = Eigen::AngleAxisd(b.psi_rad, Eigen::Vector3d::UnitZ()).matrix();
@@ -215,6 +220,63 @@ GroundTruthModes ground_truth_modes(const PaperCell& cell, const robot::JointVec
     truth.y.push_back(spindle);
   }
   return truth;
+}
+
+namespace {
+// Unit, largest component positive (the sign convention of fitting/mode_shapes.hpp).
+Eigen::Vector3d signed_unit(Eigen::Vector3d u) {
+  u.normalize();
+  Eigen::Index largest = 0;
+  u.cwiseAbs().maxCoeff(&largest);
+  return u[largest] < 0.0 ? Eigen::Vector3d(-u) : u;
+}
+}  // namespace
+
+std::vector<ShapedMode> oriented_ground_truth_modes(const PaperCell& cell,
+                                                    const robot::JointVector& q) {
+  const CellDynamics& d = cell.dynamics;
+  const Eigen::Matrix3d c = wrist_compliance(cell, q);
+  // The compliance seen by forces in the x-y plane, displacement measured in that plane.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> principal(c.topLeftCorner<2, 2>());
+  std::vector<ShapedMode> modes;
+  for (int i = 0; i < 2; ++i) {
+    const double stiffness = 1.0 / principal.eigenvalues()[i];
+    const double f = std::sqrt(stiffness / d.effective_mass_kg) / (2.0 * kPi);
+    const Eigen::Vector2d v = principal.eigenvectors().col(i);
+    modes.push_back({mode_from_stiffness(f, d.damping_ratio, stiffness),
+                     signed_unit(Eigen::Vector3d(v.x(), v.y(), 0.0))});
+  }
+  if (d.spindle_mode) {
+    const Eigen::Matrix3d tcp = robot::forward_kinematics(cell.robot, q).linear();
+    const double f_hz[2] = {d.spindle_frequency_hz, d.spindle_frequency_y_hz};
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::Vector3d u = tcp.col(axis);
+      u.z() = 0.0;  // the cell's tool axis is base z; keeps the shape in the plane exactly
+      modes.push_back(
+          {mode_from_stiffness(f_hz[axis], d.spindle_damping_ratio, d.spindle_stiffness_n_per_m),
+           signed_unit(u)});
+    }
+  }
+  std::stable_sort(modes.begin(), modes.end(), [](const ShapedMode& a, const ShapedMode& b) {
+    return a.mode.natural_frequency_hz < b.mode.natural_frequency_hz;
+  });
+  return modes;
+}
+
+std::vector<Mode> driving_point_modes(const std::vector<ShapedMode>& shaped, Direction direction,
+                                      std::vector<std::size_t>* kept) {
+  const int d = static_cast<int>(direction);
+  std::vector<Mode> modes;
+  if (kept) kept->clear();
+  for (std::size_t r = 0; r < shaped.size(); ++r) {
+    const double u = shaped[r].shape[d];
+    if (!(std::abs(u) > 1e-9)) continue;
+    const Mode& m = shaped[r].mode;
+    modes.push_back(mode_from_stiffness(m.natural_frequency_hz, m.damping_ratio,
+                                        m.stiffness_n_per_m / (u * u)));
+    if (kept) kept->push_back(r);
+  }
+  return modes;
 }
 
 }  // namespace redmill::cellsim

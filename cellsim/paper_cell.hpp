@@ -8,6 +8,10 @@
 //   k_y = 1 / C_w[x_b, x_b] (normal y_m = -x_base), effective mass and damping ratio per
 //   direction, cross term dropped (diagonal 2-DOF model), plus an optional posture-independent
 //   spindle/tool mode. SI inside.
+// The ORIENTED cell (CellModel::kOriented) keeps the cross term: the wrist modes are the two
+// principal axes of the in-plane block of C_w(q) (eigenvectors in the base x-y plane, which turn
+// with the posture) with the same effective mass, and the spindle/tool mode is slightly
+// anisotropic along the spindle housing's own x and y axes (the TCP frame's, turning with gamma).
 #include <array>
 #include <string>
 #include <vector>
@@ -37,8 +41,16 @@ struct SpindleBracket {
 };
 Eigen::Isometry3d bracket_transform(const SpindleBracket& bracket);
 
+// How the tool-point dynamics is modelled (docs/paper-cell.md).
+enum class CellModel {
+  kDiagonal = 0,  // the recipe: k_x = 1 / C_w[y_b, y_b], k_y = 1 / C_w[x_b, x_b], no cross term
+  kOriented = 1,  // the full in-plane compliance: modes along its principal axes (base frame)
+};
+const char* to_string(CellModel model);  // "diagonal", "oriented"
+
 // The posture-dependent spindle-head mode (wrist compliance) and the posture-independent mode.
 struct CellDynamics {
+  CellModel model = CellModel::kDiagonal;
   std::array<double, 3> wrist_stiffness_n_m_per_rad{1.2e6, 7.0e5, 2.5e5};  // k4, k5, k6
   double bracket_compliance_m_per_n = 2.5e-8;                              // c_b
   double effective_mass_kg = 2.3;                                          // x and y
@@ -50,6 +62,10 @@ struct CellDynamics {
   double spindle_frequency_hz = 1200.0;
   double spindle_damping_ratio = 0.03;
   double spindle_stiffness_n_per_m = 8.0e7;
+  // Oriented cell only: the spindle/tool mode along the TCP frame's y axis (same stiffness; the
+  // one along its x axis is at spindle_frequency_hz). A real spindle is not exactly isotropic,
+  // and a repeated pole could not be told apart by any fit.
+  double spindle_frequency_y_hz = 1300.0;
 };
 
 struct PaperCell {
@@ -87,6 +103,20 @@ struct GroundTruthModes {
   std::vector<Mode> x;
   std::vector<Mode> y;
 };
+// Diagonal cell only (CellModel::kDiagonal): the recipe's per-direction modes.
 GroundTruthModes ground_truth_modes(const PaperCell& cell, const robot::JointVector& q);
+
+// Oriented cell: the modes with their unit shapes in the base frame (in the x-y plane, largest
+// component positive), by frequency: the two wrist modes (principal axes of the in-plane block
+// of C_w(q), stiffness 1 / eigenvalue, the effective mass), then the two spindle modes (when
+// enabled) along the TCP frame's x and y axes.
+std::vector<ShapedMode> oriented_ground_truth_modes(const PaperCell& cell,
+                                                    const robot::JointVector& q);
+
+// The modes of `shaped` as a driving point in base direction `direction` sees them: mass and
+// stiffness scaled by 1 / u_d^2 (H_dd = sum u_d^2 / k (...)); a mode with |u_d| <= 1e-9 is not
+// seen and left out. `kept` (optional) receives the indices into `shaped` of the modes returned.
+std::vector<Mode> driving_point_modes(const std::vector<ShapedMode>& shaped, Direction direction,
+                                      std::vector<std::size_t>* kept = nullptr);
 
 }  // namespace redmill::cellsim

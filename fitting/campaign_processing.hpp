@@ -43,6 +43,11 @@ struct CampaignProcessSummary {
   std::vector<CampaignFitReport> fits;      // one per driving-point FRF, in campaign.frfs order
   std::vector<CampaignFitReport> failures;  // the fits without usable modes
   std::size_t mode_sets = 0;                // PostureModes written into campaign.modes
+  // Poly-reference fits of the postures with cross FRFs (their in-plane x-y FRF matrix; the
+  // direction field is unused), in posture order, and those without usable shapes (not written
+  // to campaign.oriented_modes; they do not fail the processing: ok() looks at `failures`).
+  std::vector<CampaignFitReport> shape_fits;
+  std::vector<CampaignFitReport> shape_failures;
   bool cancelled = false;
   double seconds = 0.0;
   bool ok() const { return !cancelled && failures.empty(); }
@@ -53,7 +58,9 @@ struct CampaignProcessSummary {
 std::string describe(const CampaignProcessOptions& options);
 
 // Fills campaign.hit_assessments, campaign.frfs, campaign.modes (replaced; a failed fit leaves
-// its (posture, direction) without modes and is listed in `failures`) and
+// its (posture, direction) without modes and is listed in `failures`), campaign.oriented_modes
+// (replaced: for every posture with cross FRFs, one poly-reference fit of its x-y FRF matrix,
+// shapes in the base frame scaled by the driving points, z left 0) and
 // campaign.modes_processing. Fails (Expected) on invalid
 // options or records.
 Expected<CampaignProcessSummary> process_campaign(Campaign& campaign,

@@ -189,6 +189,17 @@ Expected<void> write_contents(const std::filesystem::path& file, const PostureMa
     REDMILL_TRY(dir->write("damping_ratio", z, Dims{n, m}, "1"));
     REDMILL_TRY(dir->write("modal_mass_kg", mass, Dims{n, m}, "kg"));
     REDMILL_TRY(dir->write("stiffness_n_per_m", k, Dims{n, m}, "N/m"));
+    if (d == 0 && map.oriented()) {
+      // Oriented map: the x group holds the tracked modes, `shape` their base-frame shapes.
+      std::vector<double> shape;
+      for (const auto& sample : samples) {
+        for (const auto& u : sample.shapes) shape.insert(shape.end(), {u.x(), u.y(), u.z()});
+      }
+      REDMILL_TRY(dir->write("shape", shape, Dims{n, m, 3}, "1"));
+    }
+  }
+  if (map.oriented()) {
+    REDMILL_TRY(group->set_attribute("mode_model", std::string_view("oriented")));
   }
 
   const MapRecord& record = map.record();
@@ -386,6 +397,27 @@ Expected<PostureMap> read_map(const std::filesystem::path& path, MapFileInfo* in
           mode.residue = {0.0, -1.0 / (2.0 * mode.modal_mass_kg * omega_d)};
         }
         samples[i].modes[d].push_back(mode);
+      }
+    }
+    if (d == 0 && group->has_attribute("mode_model")) {
+      auto model = group->string_attribute("mode_model");
+      if (!model) return tl::unexpected(model.error());
+      if (*model != "oriented") {
+        return fail(group->where() + "attribute 'mode_model': '" + *model +
+                    "', expected 'oriented'");
+      }
+      auto shape = read_shaped<double>(*dir, "shape", Dims{n, m, 3}, "1");
+      if (!shape) return tl::unexpected(shape.error());
+      for (std::uint64_t i = 0; i < n; ++i) {
+        for (std::uint64_t r = 0; r < m; ++r) {
+          const Eigen::Vector3d u((*shape)[(i * m + r) * 3], (*shape)[(i * m + r) * 3 + 1],
+                                  (*shape)[(i * m + r) * 3 + 2]);
+          if (!u.allFinite() || !(u.norm() > 0.0)) {
+            return fail(dir->where("shape") + "sample " + std::to_string(i) + ", mode " +
+                        std::to_string(r) + ": not finite or of zero length");
+          }
+          samples[i].shapes.push_back(u.normalized());
+        }
       }
     }
   }

@@ -93,6 +93,19 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
     }
   }
   if (count[0] + count[1] == 0) return fail("posture map: the samples have no modes");
+  const bool oriented = samples[0].oriented();
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    if (samples[s].oriented() != oriented) {
+      return fail("posture map: " + sample_name(samples, s) + " is " +
+                  (oriented ? "per direction" : "oriented") + ", " + sample_name(samples, 0) +
+                  " is not: a map's samples are all oriented (modes with shapes) or none");
+    }
+    if (oriented &&
+        (samples[s].shapes.size() != samples[s].modes[0].size() || !samples[s].modes[1].empty())) {
+      return fail("posture map: " + sample_name(samples, s) +
+                  ": an oriented sample needs one shape per mode and no y list");
+    }
+  }
   return count;
 }
 
@@ -161,6 +174,33 @@ Expected<PostureMap> PostureMap::from_samples(std::vector<ModalSample> samples,
   REDMILL_TRY(settings.validate());
   REDMILL_TRY(count, check_samples(samples, settings));
   PostureMap map;
+  if (samples.front().oriented()) {
+    // Track (reorder, align signs) in the map's own metric: sample r of every posture is then one
+    // physical mode. Samples from samples_from_campaign are tracked already (same result).
+    std::vector<JointVector> q;
+    std::vector<std::vector<ShapedMode>> sets;
+    std::vector<std::string> names;
+    for (std::size_t s = 0; s < samples.size(); ++s) {
+      q.push_back(samples[s].q_rad);
+      names.push_back(sample_name(samples, s));
+      std::vector<ShapedMode> set;
+      for (std::size_t r = 0; r < samples[s].shapes.size(); ++r) {
+        set.push_back({samples[s].modes[0][r], samples[s].shapes[r]});
+      }
+      sets.push_back(std::move(set));
+    }
+    TrackingOptions tracking;
+    tracking.metric = settings.idw.metric;
+    REDMILL_TRY(tracked, track_modes(q, sets, names, tracking));
+    for (std::size_t s = 0; s < samples.size(); ++s) {
+      for (std::size_t r = 0; r < tracked.sets[s].size(); ++r) {
+        samples[s].modes[0][r] = tracked.sets[s][r].mode;
+        samples[s].shapes[r] = tracked.sets[s][r].shape;
+      }
+    }
+    map.tracking_worst_mac_ = tracked.worst_mac;
+    map.tracking_ambiguities_ = std::move(tracked.ambiguities);
+  }
   map.samples_ = std::move(samples);
   map.settings_ = settings;
   map.mode_count_ = count;
@@ -315,6 +355,25 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
       }
     }
   }
+  if (oriented()) {
+    const IdwWeights shape_weights =
+        settings_.method == MapMethod::kIdw ? w : idw_weights(q_, q, settings_.idw);
+    for (int r = 0; r < mode_count_[0]; ++r) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < shape_weights.sample.size(); ++i) {
+        u += shape_weights.weight[i] * samples_[shape_weights.sample[i]].shapes[r];
+      }
+      // Tracked shapes are sign-aligned, so their weighted sum only shrinks where neighbours'
+      // shapes disagree a lot: say so.
+      if (u.norm() < 0.5) {
+        out.warnings.push_back("oriented mode " + std::to_string(r) +
+                               ": the samples' shapes disagree near this posture (weighted sum " +
+                               format_number(u.norm(), "%.2f") + " of unit shapes)");
+      }
+      out.shapes.push_back(u.norm() > 0.0 ? Eigen::Vector3d(u.normalized())
+                                          : samples_[out.nearest_sample].shapes[r]);
+    }
+  }
   if (out.nearest_distance_rad > far_distance_) {
     out.far = true;
     std::string text = "posture is " + format_number(out.nearest_distance_rad, "%.3f") + " rad (" +
@@ -332,8 +391,43 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
   return out;
 }
 
+namespace {
+Expected<std::vector<ModalSample>> oriented_samples(const Campaign& campaign,
+                                                    const std::vector<PostureShapedModes>& sets) {
+  std::vector<ModalSample> samples;
+  std::vector<JointVector> q;
+  std::vector<std::vector<ShapedMode>> tracked_sets;
+  std::vector<std::string> names;
+  for (std::size_t p = 0; p < campaign.postures.size(); ++p) {
+    for (const auto& set : sets) {
+      if (set.posture_index != static_cast<int>(p) || set.modes.empty()) continue;
+      ModalSample s;
+      s.posture_index = static_cast<int>(p);
+      s.q_rad = campaign.postures[p].q_rad;
+      q.push_back(s.q_rad);
+      names.push_back("posture " + std::to_string(p));
+      tracked_sets.push_back(set.modes);
+      samples.push_back(std::move(s));
+      break;
+    }
+  }
+  if (samples.empty()) return fail("campaign: no posture has modes with shapes");
+  REDMILL_TRY(tracked, track_modes(q, tracked_sets, names));
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    for (const auto& m : tracked.sets[s]) {
+      samples[s].modes[0].push_back(m.mode);
+      samples[s].shapes.push_back(m.shape);
+    }
+  }
+  return samples;
+}
+}  // namespace
+
 Expected<std::vector<ModalSample>> samples_from_campaign(const Campaign& campaign,
                                                          bool use_ground_truth) {
+  const auto& oriented =
+      use_ground_truth ? campaign.oriented_ground_truth : campaign.oriented_modes;
+  if (!oriented.empty()) return oriented_samples(campaign, oriented);
   const auto& sets = use_ground_truth ? campaign.ground_truth : campaign.modes;
   if (sets.empty()) {
     return fail(use_ground_truth

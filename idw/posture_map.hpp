@@ -18,6 +18,7 @@
 #include "idw/gaussian_process.hpp"
 #include "idw/idw.hpp"
 #include "idw/map_record.hpp"
+#include "idw/mode_tracking.hpp"
 #include "modal/campaign.hpp"
 #include "modal/error.hpp"
 #include "modal/progress.hpp"
@@ -38,6 +39,12 @@ struct ModalSample {
   int posture_index = -1;  // in the campaign; -1 when not from one
   JointVector q_rad = JointVector::Zero();
   std::array<std::vector<Mode>, kDirections> modes;  // [0] = x, [1] = y
+  // An ORIENTED sample (modes with shapes in the base frame) has shapes[r], the unit shape of
+  // modes[0][r], and modes[1] empty; a map's samples are all oriented or none. Building the map
+  // tracks them across postures (idw/mode_tracking.hpp): modes[0][r] is the same physical mode
+  // in every sample, with shapes sign-aligned between neighbours.
+  std::vector<Eigen::Vector3d> shapes;
+  bool oriented() const { return !shapes.empty(); }
 };
 
 struct MapSettings {
@@ -65,6 +72,9 @@ struct PredictedMode {
 
 struct MapPrediction {
   std::array<std::vector<PredictedMode>, kDirections> modes;
+  // Oriented map: the unit base-frame shape of modes[0][r] (the IDW-weighted sum of the tracked
+  // sample shapes, normalised; IDW weights with the map's IDW options for both methods).
+  std::vector<Eigen::Vector3d> shapes;
   double nearest_distance_rad = 0.0;  // IDW metric
   int nearest_sample = -1;
   bool far = false;  // nearest_distance_rad > the map's far distance
@@ -102,6 +112,10 @@ class PostureMap {
   double far_distance_rad() const { return far_distance_; }
   const std::vector<GpParameterModel>& gp_models() const { return gp_; }
   int modes_in(int direction) const { return mode_count_[direction]; }
+  // Oriented map (samples with shapes): the modes' tracking across the samples.
+  bool oriented() const { return !samples_.empty() && samples_.front().oriented(); }
+  double tracking_worst_mac() const { return tracking_worst_mac_; }
+  const std::vector<std::string>& tracking_ambiguities() const { return tracking_ambiguities_; }
   // The smallest and largest angle of each joint over the samples, rad (no wrapping).
   JointVector joint_min_rad() const;
   JointVector joint_max_rad() const;
@@ -130,10 +144,15 @@ class PostureMap {
   double far_distance_ = 0.0;
   std::vector<GpParameterModel> gp_;
   MapRecord record_;
+  double tracking_worst_mac_ = 1.0;
+  std::vector<std::string> tracking_ambiguities_;
 };
 
 // Samples from a campaign: identified modes (Campaign::modes) or, when `use_ground_truth`, the
 // ground truth of a synthetic campaign. Postures without both x and y mode sets are skipped.
+// A campaign with modes with shapes (Campaign::oriented_modes, or oriented_ground_truth) gives
+// oriented samples instead, tracked across postures (idw/mode_tracking.hpp, plain joint metric);
+// postures without such a set are skipped.
 Expected<std::vector<ModalSample>> samples_from_campaign(const Campaign& campaign,
                                                          bool use_ground_truth);
 

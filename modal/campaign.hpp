@@ -95,6 +95,20 @@ struct Mode {
 Mode mode_from_stiffness(double natural_frequency_hz, double damping_ratio,
                          double stiffness_n_per_m);
 
+// A mode acting along a unit shape vector u (modal/modal_model.hpp): `mode` holds its frequency,
+// damping, and mass and stiffness along u (so the receptance near it is u u^T / k(...)).
+struct ShapedMode {
+  Mode mode;
+  Eigen::Vector3d shape = Eigen::Vector3d::UnitX();  // unit length, in the model's frame
+};
+
+// The modes of one posture with their shapes in the robot base frame (poly-reference
+// identification of the posture's FRF matrix, or the oriented synthetic cell's truth).
+struct PostureShapedModes {
+  int posture_index = -1;
+  std::vector<ShapedMode> modes;  // by frequency
+};
+
 // The modes of one posture in one direction.
 struct PostureModes {
   int posture_index = -1;
@@ -127,6 +141,10 @@ struct Campaign {
   // How `modes` were made (the processing options, one line); "" when unknown.
   std::string modes_processing;
   std::vector<PostureModes> ground_truth;  // known answer (synthetic campaigns)
+  // Modes with shapes in the base frame, per posture: identified from the FRF matrix (when the
+  // campaign has cross FRFs) and the known answer of an oriented synthetic campaign.
+  std::vector<PostureShapedModes> oriented_modes;
+  std::vector<PostureShapedModes> oriented_ground_truth;
 };
 
 }  // namespace redmill

@@ -132,6 +132,39 @@ Expected<void> write_mode_sets(const h5::Node& parent, const std::string& name,
   return {};
 }
 
+Expected<void> write_shaped_mode_sets(const h5::Node& parent, const std::string& name,
+                                      const std::vector<PostureShapedModes>& sets) {
+  auto group = parent.create_group(name);
+  if (!group) return tl::unexpected(group.error());
+  std::vector<std::int32_t> set_posture, set_count;
+  std::vector<double> f_hz, zeta, mass, stiffness, shape;
+  std::vector<std::complex<double>> residue;
+  for (const auto& set : sets) {
+    set_posture.push_back(set.posture_index);
+    set_count.push_back(static_cast<std::int32_t>(set.modes.size()));
+    for (const auto& m : set.modes) {
+      f_hz.push_back(m.mode.natural_frequency_hz);
+      zeta.push_back(m.mode.damping_ratio);
+      mass.push_back(m.mode.modal_mass_kg);
+      stiffness.push_back(m.mode.stiffness_n_per_m);
+      residue.push_back(m.mode.residue);
+      for (int k = 0; k < 3; ++k) shape.push_back(m.shape[k]);
+    }
+  }
+  const Dims s{sets.size()};
+  const Dims m{f_hz.size()};
+  REDMILL_TRY(group->set_attribute("frame", std::string_view("base")));
+  REDMILL_TRY(group->write("set_posture_index", set_posture, s, "1"));
+  REDMILL_TRY(group->write("set_mode_count", set_count, s, "1"));
+  REDMILL_TRY(group->write("natural_frequency_hz", f_hz, m, "Hz"));
+  REDMILL_TRY(group->write("damping_ratio", zeta, m, "1"));
+  REDMILL_TRY(group->write("modal_mass_kg", mass, m, "kg"));
+  REDMILL_TRY(group->write("stiffness_n_per_m", stiffness, m, "N/m"));
+  REDMILL_TRY(group->write("residue", residue, m, "m/(N*s)"));
+  REDMILL_TRY(group->write("shape", shape, Dims{f_hz.size(), 3}, "1"));
+  return {};
+}
+
 Expected<void> write_contents(const std::filesystem::path& temporary, const std::string& shown_name,
                               const Campaign& c) {
   auto root = h5::create_file(temporary);
@@ -305,6 +338,12 @@ Expected<void> write_contents(const std::filesystem::path& temporary, const std:
     }
   }
   if (!c.ground_truth.empty()) REDMILL_TRY(write_mode_sets(*root, "ground_truth", c.ground_truth));
+  if (!c.oriented_modes.empty()) {
+    REDMILL_TRY(write_shaped_mode_sets(*root, "oriented_modes", c.oriented_modes));
+  }
+  if (!c.oriented_ground_truth.empty()) {
+    REDMILL_TRY(write_shaped_mode_sets(*root, "oriented_ground_truth", c.oriented_ground_truth));
+  }
   return root->close();
 }
 
@@ -377,6 +416,66 @@ Expected<std::vector<PostureModes>> read_mode_sets(const h5::Node& root, const s
     for (int k = 0; k < (*count)[s]; ++k, ++next) {
       result[s].modes.push_back(
           Mode{(*f_hz)[next], (*zeta)[next], (*mass)[next], (*stiffness)[next], (*residue)[next]});
+    }
+  }
+  return result;
+}
+
+Expected<std::vector<PostureShapedModes>> read_shaped_mode_sets(const h5::Node& root,
+                                                                const std::string& name) {
+  auto group = root.open_group(name);
+  if (!group) return tl::unexpected(group.error());
+  auto frame = group->string_attribute("frame");
+  if (!frame) return tl::unexpected(frame.error());
+  if (*frame != "base") {
+    return fail(group->where() + "attribute 'frame': '" + *frame + "', expected 'base'");
+  }
+  auto set_dims = group->dims_of("set_posture_index");
+  if (!set_dims) return tl::unexpected(set_dims.error());
+  if (set_dims->size() != 1) return fail(group->where("set_posture_index") + "expected rank 1");
+  const std::uint64_t sets = (*set_dims)[0];
+  auto posture = read_column<std::int32_t>(*group, "set_posture_index", sets, {"1"});
+  if (!posture) return tl::unexpected(posture.error());
+  auto count = read_column<std::int32_t>(*group, "set_mode_count", sets, {"1"});
+  if (!count) return tl::unexpected(count.error());
+  std::uint64_t total = 0;
+  for (std::size_t k = 0; k < count->size(); ++k) {
+    if ((*count)[k] < 0) {
+      return fail(group->where("set_mode_count") + "row " + std::to_string(k) + ": negative count");
+    }
+    total += static_cast<std::uint64_t>((*count)[k]);
+  }
+  auto f_hz = read_column<double>(*group, "natural_frequency_hz", total, {"Hz"});
+  if (!f_hz) return tl::unexpected(f_hz.error());
+  auto zeta = read_column<double>(*group, "damping_ratio", total, {"1"});
+  if (!zeta) return tl::unexpected(zeta.error());
+  auto mass = read_column<double>(*group, "modal_mass_kg", total, {"kg"});
+  if (!mass) return tl::unexpected(mass.error());
+  auto stiffness = read_column<double>(*group, "stiffness_n_per_m", total, {"N/m"});
+  if (!stiffness) return tl::unexpected(stiffness.error());
+  auto residue = read_column<std::complex<double>>(*group, "residue", total, {"m/(N*s)"});
+  if (!residue) return tl::unexpected(residue.error());
+  auto shape = group->read<double>("shape", 2, {"1"});
+  if (!shape) return tl::unexpected(shape.error());
+  if (shape->dims[0] != total || shape->dims[1] != 3) {
+    return fail(group->where("shape") + "expected " + std::to_string(total) + " x 3, found " +
+                std::to_string(shape->dims[0]) + " x " + std::to_string(shape->dims[1]));
+  }
+  std::vector<PostureShapedModes> result(sets);
+  std::size_t next = 0;
+  for (std::size_t s = 0; s < sets; ++s) {
+    result[s].posture_index = (*posture)[s];
+    for (int k = 0; k < (*count)[s]; ++k, ++next) {
+      ShapedMode m;
+      m.mode =
+          Mode{(*f_hz)[next], (*zeta)[next], (*mass)[next], (*stiffness)[next], (*residue)[next]};
+      m.shape = Eigen::Vector3d(shape->values[3 * next], shape->values[3 * next + 1],
+                                shape->values[3 * next + 2]);
+      if (!m.shape.allFinite() || !(m.shape.norm() > 0.0)) {
+        return fail(group->where("shape") + "row " + std::to_string(next) +
+                    ": not finite or of zero length");
+      }
+      result[s].modes.push_back(m);
     }
   }
   return result;
@@ -679,6 +778,16 @@ Expected<void> read_contents(const h5::Node& root, Campaign& c) {
     if (!sets) return tl::unexpected(sets.error());
     c.ground_truth = std::move(*sets);
   }
+  if (root.has("oriented_modes")) {
+    auto sets = read_shaped_mode_sets(root, "oriented_modes");
+    if (!sets) return tl::unexpected(sets.error());
+    c.oriented_modes = std::move(*sets);
+  }
+  if (root.has("oriented_ground_truth")) {
+    auto sets = read_shaped_mode_sets(root, "oriented_ground_truth");
+    if (!sets) return tl::unexpected(sets.error());
+    c.oriented_ground_truth = std::move(*sets);
+  }
   return validate_campaign(c).map_error(
       [&root](Error e) { return with_context(root.file() + ": ", std::move(e)); });
 }
@@ -745,6 +854,14 @@ Expected<void> validate_campaign(const Campaign& c) {
     for (const auto& s : *sets) {
       if (s.posture_index < 0 || s.posture_index >= posture_count) {
         return fail("modes: posture_index " + std::to_string(s.posture_index) +
+                    " is not a posture");
+      }
+    }
+  }
+  for (const auto* sets : {&c.oriented_modes, &c.oriented_ground_truth}) {
+    for (const auto& s : *sets) {
+      if (s.posture_index < 0 || s.posture_index >= posture_count) {
+        return fail("oriented modes: posture_index " + std::to_string(s.posture_index) +
                     " is not a posture");
       }
     }

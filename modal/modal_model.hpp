@@ -14,11 +14,6 @@
 
 namespace redmill {
 
-struct ShapedMode {
-  Mode mode;                                         // mass and stiffness along `shape`
-  Eigen::Vector3d shape = Eigen::Vector3d::UnitX();  // unit length, in the model's frame
-};
-
 struct ModalModel {
   std::string frame = "base";  // the frame the shapes are written in
   std::vector<ShapedMode> modes;

@@ -8,6 +8,12 @@ ModesAtPosture modes_from_map(const idw::PostureMap& map) {
   return [&map](const robot::JointVector& q) -> Expected<stability::ToolTipModes> {
     const idw::MapPrediction prediction = map.predict(q);
     stability::ToolTipModes modes;
+    if (!prediction.shapes.empty()) {  // oriented map: base-frame shapes
+      for (std::size_t r = 0; r < prediction.shapes.size(); ++r) {
+        modes.oriented.push_back({prediction.modes[0][r].mode, prediction.shapes[r]});
+      }
+      return modes;
+    }
     for (const auto& mode : prediction.modes[0]) modes.x.push_back(mode.mode);
     for (const auto& mode : prediction.modes[1]) modes.y.push_back(mode.mode);
     if (modes.x.empty() && modes.y.empty()) {

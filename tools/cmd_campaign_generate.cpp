@@ -33,6 +33,19 @@ nlohmann::json modes_json(const std::vector<Mode>& modes) {
   return list;
 }
 
+nlohmann::json shaped_modes_json(const std::vector<ShapedMode>& modes) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : modes) {
+    const Mode& m = s.mode;
+    list.push_back({{"f_hz", m.natural_frequency_hz},
+                    {"zeta", m.damping_ratio},
+                    {"modal_mass_kg", m.modal_mass_kg},
+                    {"stiffness_n_per_m", m.stiffness_n_per_m},
+                    {"shape", {s.shape.x(), s.shape.y(), s.shape.z()}}});
+  }
+  return list;
+}
+
 nlohmann::json ground_truth_json(const cellsim::PaperCampaign& generated, std::uint64_t seed) {
   const Campaign& c = generated.campaign;
   nlohmann::json postures = nlohmann::json::array();
@@ -40,13 +53,17 @@ nlohmann::json ground_truth_json(const cellsim::PaperCampaign& generated, std::u
     const Posture& p = c.postures[i];
     nlohmann::json q = nlohmann::json::array();
     for (double v : p.q_rad) q.push_back(v / kRadPerDeg);
-    postures.push_back({{"posture_index", i},
-                        {"point_id", p.point_id},
-                        {"gamma_deg", std::round(p.gamma_rad / kRadPerDeg * 1e9) / 1e9},
-                        {"q_deg", q},
-                        {"modes",
-                         {{"x", modes_json(c.ground_truth[2 * i].modes)},
-                          {"y", modes_json(c.ground_truth[2 * i + 1].modes)}}}});
+    nlohmann::json posture = {{"posture_index", i},
+                              {"point_id", p.point_id},
+                              {"gamma_deg", std::round(p.gamma_rad / kRadPerDeg * 1e9) / 1e9},
+                              {"q_deg", q},
+                              {"modes",
+                               {{"x", modes_json(c.ground_truth[2 * i].modes)},
+                                {"y", modes_json(c.ground_truth[2 * i + 1].modes)}}}};
+    if (i < c.oriented_ground_truth.size()) {
+      posture["oriented_modes"] = shaped_modes_json(c.oriented_ground_truth[i].modes);
+    }
+    postures.push_back(std::move(posture));
   }
   nlohmann::json planted = nlohmann::json::array();
   for (const auto& b : generated.planted) {
@@ -57,6 +74,7 @@ nlohmann::json ground_truth_json(const cellsim::PaperCampaign& generated, std::u
                        {"reason", cellsim::to_string(b.defect)}});
   }
   return {{"synthetic", true},
+          {"cell_model", c.oriented_ground_truth.empty() ? "diagonal" : "oriented"},
           {"note", "SYNTHETIC ground truth of redmill's paper-like campaign (not a measurement)"},
           {"seed", seed},
           {"postures", postures},
@@ -77,6 +95,7 @@ void setup(CLI::App& root) {
     int hits = 3, bad_every = 5;
     bool no_spindle_mode = false;
     bool triaxial = false;
+    std::string cell_model = "diagonal";
     std::string postures;
     bool allow_large = false;
   };
@@ -107,6 +126,12 @@ void setup(CLI::App& root) {
                      "Leave out the posture-independent spindle mode (1200 Hz)");
   generate->add_flag("--triaxial", a->triaxial,
                      "Record each hit's responses in all three base axes (cross FRFs)");
+  generate
+      ->add_option("--cell-model", a->cell_model,
+                   "diagonal: one mode per direction, no cross terms (the recipe); oriented: "
+                   "modes along the principal axes of the in-plane compliance, turning with "
+                   "the posture (default diagonal)")
+      ->check(CLI::IsMember({"diagonal", "oriented"}));
   auto* postures = generate->add_option(
       "--postures", a->postures,
       "Simulate exactly the postures of this CSV (redmill campaign design: point_id, gamma_deg, "
@@ -131,6 +156,8 @@ void setup(CLI::App& root) {
     }
     cellsim::PaperCell cell = cellsim::paper_cell();
     cell.dynamics.spindle_mode = !a->no_spindle_mode;
+    cell.dynamics.model =
+        a->cell_model == "oriented" ? cellsim::CellModel::kOriented : cellsim::CellModel::kDiagonal;
     cellsim::PaperCampaignOptions options;
     options.seed = a->seed;
     options.point_ids = a->points;
@@ -171,7 +198,8 @@ void setup(CLI::App& root) {
                               {"postures", s.postures},
                               {"records", s.records},
                               {"planted_bad_hits", generated->planted.size()},
-                              {"spindle_mode", cell.dynamics.spindle_mode}};
+                              {"spindle_mode", cell.dynamics.spindle_mode},
+                              {"cell_model", cellsim::to_string(cell.dynamics.model)}};
     write_json("", summary);
   });
 }

@@ -96,6 +96,14 @@ void run(const Args& a) {
                     {"warnings", r.summary.warnings}});
   }
 
+  nlohmann::json shape_fits = nlohmann::json::array();
+  for (const auto& r : processed->shape_fits) {
+    shape_fits.push_back({{"posture", r.posture_index},
+                          {"success", r.summary.success},
+                          {"message", r.summary.message},
+                          {"f_hz", r.f_hz}});
+  }
+
   // One atomic write.
   if (auto written = write_campaign(a.out, *campaign); !written) {
     throw CommandError(written.error().message);
@@ -109,6 +117,8 @@ void run(const Args& a) {
                                   {"mode_sets", processed->mode_sets},
                                   {"fit_failures", failures},
                                   {"fits", fits},
+                                  {"oriented_mode_sets", campaign->oriented_modes.size()},
+                                  {"shape_fits", shape_fits},
                                   {"seconds", seconds}};
   write_json(a.report, summary);
   if (!failures.empty()) {
