@@ -178,6 +178,23 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.stiffness_n_per_m[1] = modes->y.front().stiffness_n_per_m;
     candidate.frequency_hz[1] = modes->y.front().natural_frequency_hz;
   }
+  // Oriented modes: the first mode (lowest frequency) a base x or y driving point sees, with its
+  // driving-point stiffness k / u_d^2 (what a per-direction model of the same cell holds).
+  for (int d = 0; d < 2; ++d) {
+    if (!std::isnan(candidate.stiffness_n_per_m[d])) continue;
+    const ShapedMode* first = nullptr;
+    for (const auto& m : modes->oriented) {
+      if (std::abs(m.shape[d]) > 1e-6 * m.shape.norm() &&
+          (!first || m.mode.natural_frequency_hz < first->mode.natural_frequency_hz)) {
+        first = &m;
+      }
+    }
+    if (first) {
+      const double u = first->shape[d] / first->shape.norm();
+      candidate.stiffness_n_per_m[d] = first->mode.stiffness_n_per_m / (u * u);
+      candidate.frequency_hz[d] = first->mode.natural_frequency_hz;
+    }
+  }
   if (candidate.extrapolated && options.extrapolation == Extrapolation::kRefuse) {
     candidate.reason = Constraint::kExtrapolated;
     return;

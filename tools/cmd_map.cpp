@@ -158,6 +158,14 @@ void setup_build(CLI::App& map) {
                               {"far_distance_deg", built->far_distance_rad() / kRadPerDeg},
                               {"source", a->use_ground_truth ? "ground_truth" : "identified"}};
     summary.update(nlohmann::json::parse(planner::map_record_json(*built)));
+    summary["mode_model"] = built->oriented() ? "oriented" : "per_direction";
+    if (built->oriented()) {
+      summary["mode_tracking"] = {{"worst_mac", built->tracking_worst_mac()},
+                                  {"ambiguous", built->tracking_ambiguities()}};
+      for (const auto& line : built->tracking_ambiguities()) {
+        std::cerr << "redmill: warning: " << line << '\n';
+      }
+    }
     if (settings.method == MapMethod::kIdw) {
       summary["idw_power"] = settings.idw.power;
       summary["idw_neighbours"] = settings.idw.neighbours;
@@ -202,6 +210,16 @@ void setup_predict(CLI::App& map) {
       for (const auto& pm : p.modes[d]) list.push_back(mode_json(pm, gp));
       modes[kDirectionName[d]] = list;
     }
+    // Oriented map: its modes with their base-frame shapes (the x and y lists stay empty).
+    nlohmann::json oriented = nlohmann::json::array();
+    if (map.oriented()) {
+      for (std::size_t r = 0; r < p.shapes.size(); ++r) {
+        nlohmann::json mode = mode_json(p.modes[0][r], gp);
+        mode["shape"] = {p.shapes[r].x(), p.shapes[r].y(), p.shapes[r].z()};
+        oriented.push_back(std::move(mode));
+      }
+      modes["x"] = nlohmann::json::array();
+    }
     const auto& nearest = map.samples()[p.nearest_sample];
     nlohmann::json j = {{"map", *path},
                         {"method", to_string(map.settings().method)},
@@ -216,8 +234,10 @@ void setup_predict(CLI::App& map) {
                         {"far", p.far},
                         {"warnings", p.warnings}};
     if (gp) j["max_relative_std"] = p.max_relative_std;
+    j["mode_model"] = map.oriented() ? "oriented" : "per_direction";
+    j["oriented_modes"] = oriented;
     std::vector<Mode> tool_tip[2];
-    for (int d = 0; d < 2; ++d) {
+    for (int d = 0; d < 2 && !map.oriented(); ++d) {
       for (const auto& pm : p.modes[d]) tool_tip[d].push_back(pm.mode);
     }
     add_tool_tip_modes(j, tool_tip[0], tool_tip[1]);
