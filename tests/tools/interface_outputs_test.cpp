@@ -253,6 +253,32 @@ TEST_F(InterfaceOutputs, CampaignAndMapCommands) {
                         read_text_file((tmp_ / "o" / "plan.csv").string()));
 }
 
+TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
+  const CommandRun generate =
+      redmill(tmp_.path(), {"campaign", "generate", "--out", "c.h5", "--cell-model", "oriented",
+                            "--triaxial", "--points", "2,7", "--gamma-step-deg", "40", "--hits",
+                            "3", "--ground-truth", "gt.json"});
+  ASSERT_EQ(generate.status, 0) << generate.err;
+  expect_json_documented("redmill campaign generate", "standard output", generate.out);
+  expect_json_documented("redmill campaign generate", "ground truth",
+                         read_text_file((tmp_ / "gt.json").string()));
+  const CommandRun process =
+      redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
+  ASSERT_EQ(process.status, 0) << process.err;
+  expect_json_documented("redmill campaign process", "report", process.out);
+  EXPECT_EQ(json::parse(process.out)["oriented_mode_sets"], 6);
+  const CommandRun build = redmill(
+      tmp_.path(), {"map", "build", "--campaign", "p.h5", "--method", "idw", "--out", "map.h5"});
+  ASSERT_EQ(build.status, 0) << build.err;
+  expect_json_documented("redmill map build", "standard output", build.out);
+  EXPECT_EQ(json::parse(build.out)["mode_model"], "oriented");
+  const CommandRun predict =
+      redmill(tmp_.path(), {"map", "predict", "--map", "map.h5", "--q-deg", "0,10,10,0,30,0"});
+  ASSERT_EQ(predict.status, 0) << predict.err;
+  expect_json_documented("redmill map predict", "result JSON", predict.out);
+  EXPECT_EQ(json::parse(predict.out)["oriented_modes"].size(), 4u);
+}
+
 TEST_F(InterfaceOutputs, CampaignGenerateProcessFrfAndFit) {
   const CommandRun generate = redmill(
       tmp_.path(), {"campaign", "generate", "--out", "c.h5", "--points", "2", "--gamma-min-deg",
