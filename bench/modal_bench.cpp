@@ -2,7 +2,18 @@
 // coherence (target: under 20 ms). The baseline in the same run is the bare FFT work (ten real
 // FFTs of 25 600 samples), so the ratio says what the checks, windows and averaging cost on top
 // (docs/frf.md "Speed": figures before and after the shared plans and the reused workspace).
+//
+// The FRF's result (f_hz, values, coherence: 400 kB for these records) is fresh memory at every
+// call. With glibc's default heap trimming, freeing one iteration's result hands those pages back
+// to the kernel, so the next iteration takes about a hundred page faults writing its result;
+// BM_FiveHitsToAveragedFrfHeapKept runs the same estimation with trimming off (mallopt, glibc
+// only), which is what a process that keeps its FRFs (campaign processing) or reuses its heap
+// sees. It runs last because the setting stays for the rest of the process.
 #include <benchmark/benchmark.h>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cmath>
 #include <random>
@@ -71,6 +82,15 @@ void BM_BaselineTenFfts(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BaselineTenFfts)->Unit(benchmark::kMillisecond);
+
+#if defined(__GLIBC__)
+void BM_FiveHitsToAveragedFrfHeapKept(benchmark::State& state) {
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  BM_FiveHitsToAveragedFrf(state);
+}
+BENCHMARK(BM_FiveHitsToAveragedFrfHeapKept)->Unit(benchmark::kMillisecond);
+#endif
 
 }  // namespace
 

@@ -8,8 +8,14 @@
 #include <string>
 #include <tuple>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "modal/constants.hpp"
+#include "modal/internal/block_scan.hpp"
 #include "modal/internal/real_fft.hpp"
+#include "modal/internal/scanned_hit.hpp"
 
 namespace redmill {
 namespace {
@@ -53,9 +59,19 @@ struct FrfWorkspace {
   double decay_per_s = -1.0;
   double force_window_fraction = -1.0;
   double force_window_taper_fraction = -1.0;
+  Eigen::Index force_window_end = 0;  // the force window is zero from here on
   Eigen::VectorXd exp_window, force_window, response_windowed, force_shifted, response_shifted;
   Eigen::VectorXd gff, gxx, gfx_re, gfx_im;
   Eigen::VectorXcd gfx;
+  // The output conversion factor per bin (frf_conversion_factor at each bin's omega), kept for
+  // the grid it was made for.
+  Eigen::Index factor_begin = -1, factor_count = -1;
+  int factor_power = 0;
+  Eigen::VectorXd factor_re, factor_im, bin_hz;
+  // Block extrema of each record's SI force (made while checking it), of a shifted force, of a
+  // raw force in volts and of the raw and shifted responses.
+  std::vector<BlockExtrema> force_blocks;
+  BlockExtrema shifted_force_blocks, raw_force_blocks, response_blocks, raw_response_blocks;
   std::unique_ptr<RealFft> force_fft, response_fft;  // each transforms in its own buffers
 };
 
@@ -125,6 +141,9 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   std::vector<double> peaks(records.size());
   std::vector<const Eigen::VectorXd*> force_si(records.size());
   std::vector<const Eigen::VectorXd*> response_si(records.size());
+  FrfWorkspace& w = workspace();
+  std::vector<BlockExtrema>& force_blocks = w.force_blocks;
+  force_blocks.resize(records.size());
   for (std::size_t h = 0; h < records.size(); ++h) {
     const ImpactRecord& r = records[h];
     const std::string where = "record " + std::to_string(h);
@@ -148,7 +167,11 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
                   " differs from record 0 (" + std::string(to_string(first.response_quantity)) +
                   ")");
     }
-    if (auto ok = check_finite(r.force, where + ": force"); !ok) return tl::unexpected(ok.error());
+    if (r.force_unit == ChannelUnit::kVolt) {
+      if (auto ok = check_finite(r.force, where + ": force"); !ok) {
+        return tl::unexpected(ok.error());
+      }
+    }
     if (auto ok = check_finite(r.response, where + ": response"); !ok) {
       return tl::unexpected(ok.error());
     }
@@ -179,7 +202,15 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
       responses[h] = r.response * response_scale;
       response_si[h] = &responses[h];
     }
-    peaks[h] = force_si[h]->cwiseAbs().maxCoeff();
+    // One pass over the SI force: its block extrema (the peak and the hit checks use them) and,
+    // for a force already in SI, the finiteness check of the raw samples.
+    const double force_sum = scan_blocks(force_si[h]->data(), n, force_blocks[h]);
+    if (force_si[h] == &r.force && !std::isfinite(force_sum)) {
+      if (auto ok = check_finite(r.force, where + ": force"); !ok) {
+        return tl::unexpected(ok.error());
+      }
+    }
+    peaks[h] = force_blocks[h].abs_max();
     if (!(peaks[h] > 0.0)) return fail(where + ": force is zero in every sample");
   }
   const double median_peak = median(peaks);
@@ -192,8 +223,8 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   // Buffers, windows and the FFT kept per thread between calls: campaign processing estimates
   // thousands of FRFs of one length, and fresh megabytes per call cost more in page faults than
   // the FFTs themselves.
-  FrfWorkspace& w = workspace();
   if (w.n != n || w.decay_per_s != decay_per_s || w.fs != fs) {
+    w.factor_count = -1;  // the conversion factors belong to the old grid or window
     w.exp_window.resize(n);
     for (Eigen::Index k = 0; k < n; ++k) {
       w.exp_window[k] = std::exp(-decay_per_s * static_cast<double>(k) / fs);
@@ -202,6 +233,7 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   if (w.n != n || w.force_window_fraction != options.force_window_fraction ||
       w.force_window_taper_fraction != options.force_window_taper_fraction) {
     w.force_window = Eigen::VectorXd::Ones(n);
+    w.force_window_end = n;
     if (options.force_window_fraction > 0.0 && options.force_window_fraction < 1.0) {
       const auto kept = static_cast<Eigen::Index>(
           std::ceil(options.force_window_fraction * static_cast<double>(n)));
@@ -213,6 +245,7 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
                                                                static_cast<double>(taper + 1)))
                                        : 0.0;
       }
+      w.force_window_end = std::min(n, kept + taper);
     }
   }
   if (w.n != n) {
@@ -249,6 +282,8 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
     const ImpactRecord& r = records[h];
     const Eigen::VectorXd* force_in = force_si[h];
     const Eigen::VectorXd* response_in = response_si[h];
+    HitScans scans;
+    scans.force = &force_blocks[h];
     if (options.align_trigger) {
       const int target =
           options.pretrigger_samples >= 0 ? options.pretrigger_samples : r.pretrigger_samples;
@@ -262,14 +297,31 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
           shift_into(*response_in, shift, response_shifted);
           force_in = &force_shifted;
           response_in = &response_shifted;
+          scan_blocks(force_shifted.data(), n, w.shifted_force_blocks);
+          scans.force = &w.shifted_force_blocks;
         }
       }
     }
     const Eigen::VectorXd& force = *force_in;
     const Eigen::VectorXd& response = *response_in;
-    response_windowed = response.cwiseProduct(exp_window);
-    HitQualityReport report = assess_hit(r, force, response_windowed,
-                                         records.size() > 1 ? median_peak : 0.0, options.quality);
+    // The raw channels' block extrema (the overload checks read the raw records): the ones just
+    // made when the record is in SI and not shifted, else a pass of their own.
+    scans.raw_force = &force_blocks[h];
+    if (force_si[h] != &r.force) {
+      scan_blocks(r.force.data(), n, w.raw_force_blocks);
+      scans.raw_force = &w.raw_force_blocks;
+    }
+    // The windowed response, its peak and the block extrema of the response read, in one pass.
+    scans.response_abs_max = window_and_scan(response.data(), exp_window.data(), n,
+                                             response_windowed.data(), w.response_blocks);
+    scans.raw_response = &w.response_blocks;
+    if (response_in != &r.response) {
+      scan_blocks(r.response.data(), n, w.raw_response_blocks);
+      scans.raw_response = &w.raw_response_blocks;
+    }
+    HitQualityReport report =
+        assess_scanned_hit(r, force, response_windowed, records.size() > 1 ? median_peak : 0.0,
+                           options.quality, scans);
     if (!options.reject_bad_hits && !report.assessment.accepted) {
       report.assessment.reason += " (averaged anyway)";
     }
@@ -277,9 +329,14 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
     result.hits[h] = report;
     if (!use) continue;
     ++result.accepted;
-    // The windowed force straight into the FFT's buffer (no temporary of the record's length).
-    Eigen::Map<Eigen::VectorXd>(force_fft.input_buffer(), n) =
-        force.cwiseProduct(force_window).cwiseProduct(exp_window);
+    // The windowed force straight into the FFT's buffer (no temporary of the record's length),
+    // computed only where the force window is not zero.
+    const Eigen::Index window_end = w.force_window_end;
+    Eigen::Map<Eigen::VectorXd> force_buffer(force_fft.input_buffer(), n);
+    force_buffer.head(window_end) = force.head(window_end)
+                                        .cwiseProduct(force_window.head(window_end))
+                                        .cwiseProduct(exp_window.head(window_end));
+    force_buffer.tail(n - window_end).setZero();
     // Both spectra read in place from the plans' output buffers, accumulated in one pass over
     // split real / imaginary arrays (G_fx = conj(F) X).
     const double* f = reinterpret_cast<const double*>(force_fft.transform_buffer());
@@ -288,7 +345,29 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
     double* const gxx_out = gxx.data();
     double* const gfx_re_out = gfx_re.data();
     double* const gfx_im_out = gfx_im.data();
-    for (Eigen::Index k = 0; k < bins; ++k) {
+    Eigen::Index k = 0;
+#if defined(__SSE2__)
+    // Two bins at a time (SSE2 is part of x86-64): the interleaved spectra split into real and
+    // imaginary lanes, then the same operations in the same order as the scalar loop below.
+    for (; k + 1 < bins; k += 2) {
+      const __m128d f0 = _mm_loadu_pd(f + 2 * k);
+      const __m128d f1 = _mm_loadu_pd(f + 2 * k + 2);
+      const __m128d x0 = _mm_loadu_pd(x + 2 * k);
+      const __m128d x1 = _mm_loadu_pd(x + 2 * k + 2);
+      const __m128d fr = _mm_unpacklo_pd(f0, f1);
+      const __m128d fi = _mm_unpackhi_pd(f0, f1);
+      const __m128d xr = _mm_unpacklo_pd(x0, x1);
+      const __m128d xi = _mm_unpackhi_pd(x0, x1);
+      const auto add = [](double* out, __m128d term) {
+        _mm_storeu_pd(out, _mm_add_pd(_mm_loadu_pd(out), term));
+      };
+      add(gff_out + k, _mm_add_pd(_mm_mul_pd(fr, fr), _mm_mul_pd(fi, fi)));
+      add(gxx_out + k, _mm_add_pd(_mm_mul_pd(xr, xr), _mm_mul_pd(xi, xi)));
+      add(gfx_re_out + k, _mm_add_pd(_mm_mul_pd(fr, xr), _mm_mul_pd(fi, xi)));
+      add(gfx_im_out + k, _mm_sub_pd(_mm_mul_pd(fr, xi), _mm_mul_pd(fi, xr)));
+    }
+#endif
+    for (; k < bins; ++k) {
       const double fr = f[2 * k];
       const double fi = f[2 * k + 1];
       const double xr = x[2 * k];
@@ -337,57 +416,79 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   frf.values.resize(count);
   frf.coherence.resize(count);
   const int power = derivative_order(options.form) - derivative_order(first.response_quantity);
-  // frf_conversion_factor with its power hoisted out of the loop, written out in real arithmetic
-  // (the same operations as the std::complex ones, without their NaN-recovery branches).
+  // frf_conversion_factor per bin with its power hoisted out of the loop, written out in real
+  // arithmetic (the same operations as the std::complex ones, without their NaN-recovery
+  // branches); kept in the workspace for the next FRF on the same grid.
   const double sigma = decay_per_s;
-  double* const values = reinterpret_cast<double*>(frf.values.data());
-  for (Eigen::Index j = 0; j < count; ++j) {
-    const Eigen::Index k = begin + j;
-    const double f = static_cast<double>(k) * fs / static_cast<double>(n);
-    const double omega = 2.0 * kPi * f;
-    double factor_re = 1.0;
-    double factor_im = 0.0;
-    for (int p = 0; p < std::abs(power); ++p) {
-      const double re = factor_re * sigma - factor_im * omega;
-      factor_im = factor_re * omega + factor_im * sigma;
-      factor_re = re;
-    }
-    if (power < 0) {
-      const double norm = factor_re * factor_re + factor_im * factor_im;
-      factor_re = factor_re / norm;
-      factor_im = -factor_im / norm;
-    }
-    double h_re = 0.0;
-    double h_im = 0.0;
-    switch (options.estimator) {
-      case FrfEstimator::kH1:
-        h_re = gfx_re[k] / gff[k];
-        h_im = gfx_im[k] / gff[k];
-        break;
-      case FrfEstimator::kH2: {
-        const std::complex<double> h = gxx[k] / std::conj(gfx[k]);
-        h_re = h.real();
-        h_im = h.imag();
-        break;
+  const auto bin_hz = [&](Eigen::Index k) {
+    return static_cast<double>(k) * fs / static_cast<double>(n);
+  };
+  if (w.factor_begin != begin || w.factor_count != count || w.factor_power != power) {
+    w.factor_re.resize(count);
+    w.factor_im.resize(count);
+    w.bin_hz.resize(count);
+    for (Eigen::Index j = 0; j < count; ++j) {
+      w.bin_hz[j] = bin_hz(begin + j);
+      const double omega = 2.0 * kPi * w.bin_hz[j];
+      double factor_re = 1.0;
+      double factor_im = 0.0;
+      for (int p = 0; p < std::abs(power); ++p) {
+        const double re = factor_re * sigma - factor_im * omega;
+        factor_im = factor_re * omega + factor_im * sigma;
+        factor_re = re;
       }
-      case FrfEstimator::kHv: {
-        // Total least squares; the two algebraically equal forms avoid the cancellation in
+      if (power < 0) {
+        const double norm = factor_re * factor_re + factor_im * factor_im;
+        factor_re = factor_re / norm;
+        factor_im = -factor_im / norm;
+      }
+      w.factor_re[j] = factor_re;
+      w.factor_im[j] = factor_im;
+    }
+    w.factor_begin = begin;
+    w.factor_count = count;
+    w.factor_power = power;
+  }
+  const double* const factor_re = w.factor_re.data();
+  const double* const factor_im = w.factor_im.data();
+  double* const values = reinterpret_cast<double*>(frf.values.data());
+  double* const f_hz = frf.f_hz.data();
+  double* const coherence = frf.coherence.data();
+  const double* const g_ff = gff.data() + begin;
+  const double* const g_xx = gxx.data() + begin;
+  const double* const g_re = gfx_re.data() + begin;
+  const double* const g_im = gfx_im.data() + begin;
+  std::copy(w.bin_hz.data(), w.bin_hz.data() + count, f_hz);
+  for (Eigen::Index j = 0; j < count; ++j) {
+    const double denominator = g_ff[j] * g_xx[j];
+    const double gfx_norm = g_re[j] * g_re[j] + g_im[j] * g_im[j];
+    const double ratio = gfx_norm / denominator;  // min(1, ratio) written as a select
+    coherence[j] = denominator > 0.0 ? (ratio < 1.0 ? ratio : 1.0) : 0.0;
+  }
+  if (options.estimator == FrfEstimator::kH1) {
+    // Split arrays in, one straight loop: the compiler vectorises it for the baseline ISA.
+    for (Eigen::Index j = 0; j < count; ++j) {
+      const double h_re = g_re[j] / g_ff[j];
+      const double h_im = g_im[j] / g_ff[j];
+      values[2 * j] = h_re * factor_re[j] - h_im * factor_im[j];
+      values[2 * j + 1] = h_re * factor_im[j] + h_im * factor_re[j];
+    }
+  } else {
+    for (Eigen::Index j = 0; j < count; ++j) {
+      const Eigen::Index k = begin + j;
+      std::complex<double> h;
+      if (options.estimator == FrfEstimator::kH2) {
+        h = gxx[k] / std::conj(gfx[k]);
+      } else {
+        // Hv, total least squares; the two algebraically equal forms avoid the cancellation in
         // d + root when d < 0.
         const double d = gxx[k] - gff[k];
         const double root = std::sqrt(d * d + 4.0 * std::norm(gfx[k]));
-        const std::complex<double> h =
-            d > 0.0 ? (d + root) / (2.0 * std::conj(gfx[k])) : 2.0 * gfx[k] / (root - d);
-        h_re = h.real();
-        h_im = h.imag();
-        break;
+        h = d > 0.0 ? (d + root) / (2.0 * std::conj(gfx[k])) : 2.0 * gfx[k] / (root - d);
       }
+      values[2 * j] = h.real() * factor_re[j] - h.imag() * factor_im[j];
+      values[2 * j + 1] = h.real() * factor_im[j] + h.imag() * factor_re[j];
     }
-    frf.f_hz[j] = f;
-    values[2 * j] = h_re * factor_re - h_im * factor_im;
-    values[2 * j + 1] = h_re * factor_im + h_im * factor_re;
-    const double denominator = gff[k] * gxx[k];
-    const double gfx_norm = gfx_re[k] * gfx_re[k] + gfx_im[k] * gfx_im[k];
-    frf.coherence[j] = denominator > 0.0 ? std::min(1.0, gfx_norm / denominator) : 0.0;
   }
   // A bin where the estimator's denominator vanishes (no force energy: G_ff = 0 for H1, G_fx = 0
   // for H2 / Hv; with an even record a band-limited pulse can have none at Nyquist) gives 0 / 0 =

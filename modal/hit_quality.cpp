@@ -7,7 +7,12 @@
 #include <memory>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "modal/internal/real_fft.hpp"
+#include "modal/internal/scanned_hit.hpp"
 
 namespace redmill {
 namespace {
@@ -21,35 +26,24 @@ int samples_at_rail(const Eigen::VectorXd& values, double range, double toleranc
   return count;
 }
 
-// Longest run of consecutive samples at the channel's extreme value (a flat top). One vectorised
-// pass takes the largest |value| of each block; only blocks reaching the level (nearly none) are
-// scanned sample by sample.
-int flat_top_run(const Eigen::VectorXd& values, double tolerance) {
+// Longest run of consecutive samples at the channel's extreme value (a flat top). Only blocks
+// whose largest |value| reaches the level (nearly none) are scanned sample by sample.
+int flat_top_run(const Eigen::VectorXd& values, const BlockExtrema& extrema, double tolerance) {
   const Eigen::Index n = values.size();
   if (n == 0) return 0;
-  constexpr Eigen::Index kBlock = 64;
-  const Eigen::Index blocks = (n + kBlock - 1) / kBlock;
-  thread_local std::vector<double> block_max;
-  block_max.resize(static_cast<std::size_t>(blocks));
-  double extreme = 0.0;
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index start = b * kBlock;
-    const double m = values.segment(start, std::min(kBlock, n - start)).cwiseAbs().maxCoeff();
-    block_max[static_cast<std::size_t>(b)] = m;
-    extreme = std::max(extreme, m);
-  }
+  const double extreme = extrema.abs_max();
   if (!(extreme > 0.0)) return 0;
   const double level = extreme * (1.0 - tolerance);
   int best = 0;
   int run = 0;
   double run_sign = 0.0;
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    if (block_max[static_cast<std::size_t>(b)] < level) {
+  for (std::size_t b = 0; b < extrema.blocks(); ++b) {
+    if (extrema.abs_max(b) < level) {
       run = 0;
       continue;
     }
-    const Eigen::Index start = b * kBlock;
-    for (Eigen::Index k = start; k < std::min(start + kBlock, n); ++k) {
+    const auto start = static_cast<Eigen::Index>(b) * kScanBlock;
+    for (Eigen::Index k = start; k < std::min(start + kScanBlock, n); ++k) {
       const double v = values[k];
       if (std::abs(v) < level) {
         run = 0;
@@ -87,8 +81,25 @@ double force_spectrum_dip_ratio(const Eigen::VectorXd& force_n, double band_db, 
   const std::complex<double>* spectrum = fft->transform_buffer();
   // Bins below the first unpadded bin are left out: a DC offset would dominate them.
   magnitude.resize(fft->bins() - padding);
-  for (Eigen::Index k = 0; k < magnitude.size(); ++k)
-    magnitude[k] = std::sqrt(std::norm(spectrum[k + padding]));  // within an ulp of hypot
+  // |X_k| as sqrt(re^2 + im^2) (within an ulp of hypot), two bins at a time where SSE2 (part of
+  // x86-64) is there: the same correctly rounded operations as the scalar loop.
+  const double* bins_in = reinterpret_cast<const double*>(spectrum + padding);
+  double* const out = magnitude.data();
+  Eigen::Index k = 0;
+#if defined(__SSE2__)
+  for (; k + 1 < magnitude.size(); k += 2) {
+    const __m128d a = _mm_loadu_pd(bins_in + 2 * k);
+    const __m128d b = _mm_loadu_pd(bins_in + 2 * k + 2);
+    const __m128d re = _mm_unpacklo_pd(a, b);
+    const __m128d im = _mm_unpackhi_pd(a, b);
+    _mm_storeu_pd(out + k, _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(re, re), _mm_mul_pd(im, im))));
+  }
+#endif
+  for (; k < magnitude.size(); ++k) {
+    const double re = bins_in[2 * k];
+    const double im = bins_in[2 * k + 1];
+    out[k] = std::sqrt(re * re + im * im);
+  }
   const Eigen::Index bins = magnitude.size();
   const double reference = magnitude.head(std::min<Eigen::Index>(bins, 4)).maxCoeff();
   if (!(reference > 0.0)) return 1.0;
@@ -109,17 +120,36 @@ double force_spectrum_dip_ratio(const Eigen::VectorXd& force_n, double band_db, 
 HitQualityReport assess_hit(const ImpactRecord& record, const Eigen::VectorXd& force_n,
                             const Eigen::Ref<const Eigen::VectorXd>& response, double median_peak_n,
                             const HitQualityOptions& options) {
+  thread_local BlockExtrema force, raw_force, raw_response;
+  HitScans scans;
+  scan_blocks(force_n.data(), force_n.size(), force);
+  scans.force = &force;
+  scans.raw_force = &force;
+  if (&record.force != &force_n) {
+    scan_blocks(record.force.data(), record.force.size(), raw_force);
+    scans.raw_force = &raw_force;
+  }
+  scan_blocks(record.response.data(), record.response.size(), raw_response);
+  scans.raw_response = &raw_response;
+  scans.response_abs_max = response.size() > 0 ? response.cwiseAbs().maxCoeff() : 0.0;
+  return assess_scanned_hit(record, force_n, response, median_peak_n, options, scans);
+}
+
+HitQualityReport assess_scanned_hit(const ImpactRecord& record, const Eigen::VectorXd& force_n,
+                                    const Eigen::Ref<const Eigen::VectorXd>& response,
+                                    double median_peak_n, const HitQualityOptions& options,
+                                    const HitScans& scans) {
   HitQualityReport report;
   const Eigen::Index n = force_n.size();
   if (n == 0) {
     report.assessment = {false, "empty", 0.0};
     return report;
   }
-  // Vectorised maxima first, then the first sample attaining them (what a scan keeping the first
-  // strict maximum finds).
-  const double abs_max = force_n.cwiseAbs().maxCoeff();
-  Eigen::Index peak_index = 0;
-  while (peak_index + 1 < n && !(std::abs(force_n[peak_index]) == abs_max)) ++peak_index;
+  // The largest |force| from the block extrema, then the first sample attaining it (what a scan
+  // keeping the first strict maximum finds).
+  const double abs_max = scans.force->abs_max();
+  const Eigen::Index peak_index =
+      std::min(n - 1, first_abs_equal(force_n.data(), n, *scans.force, abs_max));
   const double sign = force_n[peak_index] >= 0.0 ? 1.0 : -1.0;
   const double peak = std::abs(force_n[peak_index]);
   report.peak_index = static_cast<int>(peak_index);
@@ -140,10 +170,10 @@ HitQualityReport assess_hit(const ImpactRecord& record, const Eigen::VectorXd& f
   double second = 0.0;
   Eigen::Index second_index = end;
   if (end < n) {
-    const double largest = (sign * force_n.tail(n - end)).maxCoeff();
-    if (largest > 0.0) {
-      second = largest;
-      while (!(sign * force_n[second_index] == largest)) ++second_index;
+    const SignedMax largest = signed_max_from(force_n.data(), n, *scans.force, sign, end);
+    if (largest.value > 0.0) {
+      second = largest.value;
+      second_index = largest.index;
     }
   }
   report.second_pulse_ratio = peak > 0.0 ? second / peak : 0.0;
@@ -153,7 +183,8 @@ HitQualityReport assess_hit(const ImpactRecord& record, const Eigen::VectorXd& f
     const Eigen::Index begin = report.trigger_index;
     const Eigen::Index length = std::clamp<Eigen::Index>(
         static_cast<Eigen::Index>(std::ceil(options.spectral_window_s * fs)), 8, n - begin);
-    Eigen::VectorXd segment = force_n.segment(begin, length);
+    thread_local Eigen::VectorXd segment;  // kept: a fresh one per hit is an allocation
+    segment = force_n.segment(begin, length);
     if (begin > 0) segment.array() -= force_n.head(begin).mean();
     report.spectral_dip_ratio = force_spectrum_dip_ratio(segment, options.spectral_band_db, 8);
   }
@@ -161,14 +192,14 @@ HitQualityReport assess_hit(const ImpactRecord& record, const Eigen::VectorXd& f
   // Overload on the raw channels (the ranges are in channel units).
   report.force_clipped_samples =
       std::max(samples_at_rail(record.force, record.force_range, options.rail_tolerance),
-               flat_top_run(record.force, options.flat_top_tolerance));
+               flat_top_run(record.force, *scans.raw_force, options.flat_top_tolerance));
   report.response_clipped_samples =
       std::max(samples_at_rail(record.response, record.response_range, options.rail_tolerance),
-               flat_top_run(record.response, options.flat_top_tolerance));
+               flat_top_run(record.response, *scans.raw_response, options.flat_top_tolerance));
 
   const double force_tail = tail_rms(force_n, options.tail_fraction);
   report.force_snr = force_tail > 0.0 ? peak / force_tail : std::numeric_limits<double>::infinity();
-  const double response_peak = response.size() > 0 ? response.cwiseAbs().maxCoeff() : 0.0;
+  const double response_peak = scans.response_abs_max;
   report.response_tail_ratio =
       response_peak > 0.0 ? tail_rms(response, options.tail_fraction) / response_peak : 0.0;
 

@@ -77,15 +77,16 @@ ReferenceSpectra reference_spectra(const std::vector<ImpactRecord>& hits, const 
   return s;
 }
 
-void expect_matches_reference(FrfEstimator estimator, FrfForm form) {
+void expect_matches_reference(FrfEstimator estimator, FrfForm form, double exp_final = 0.05,
+                              double force_fraction = 0.05) {
   const auto hits = noisy_hits();
   FrfOptions options;
   options.estimator = estimator;
   options.form = form;
   options.align_trigger = false;
-  options.force_window_fraction = 0.05;
+  options.force_window_fraction = force_fraction;
   options.force_window_taper_fraction = 0.01;
-  options.exp_window_final_value = 0.05;
+  options.exp_window_final_value = exp_final;
   auto result = estimate_frf(hits, options);
   ASSERT_TRUE(result) << result.error().message;
   ASSERT_EQ(result->accepted, 3);
@@ -115,6 +116,98 @@ TEST(FrfReference, AveragedH1EqualsAPerBinComplexAccumulation) {
 
 TEST(FrfReference, AveragedH2EqualsAPerBinComplexAccumulation) {
   expect_matches_reference(FrfEstimator::kH2, FrfForm::kMobility);
+}
+
+// The per-thread workspace keeps windows and per-bin conversion factors between calls; a call
+// with other windows or another output form must not reuse the old ones.
+TEST(FrfReference, ConsecutiveCallsWithOtherWindowsAndFormsEachMatchTheReference) {
+  expect_matches_reference(FrfEstimator::kH1, FrfForm::kReceptance, 0.05, 0.05);
+  expect_matches_reference(FrfEstimator::kH1, FrfForm::kReceptance, 0.3, 0.05);
+  expect_matches_reference(FrfEstimator::kH1, FrfForm::kReceptance, 0.3, 0.2);
+  expect_matches_reference(FrfEstimator::kH1, FrfForm::kMobility, 0.3, 0.2);
+  expect_matches_reference(FrfEstimator::kH1, FrfForm::kReceptance, 1.0, 0.05);
+}
+
+Eigen::VectorXd shifted(const Eigen::VectorXd& v, Eigen::Index shift) {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    if (k - shift >= 0 && k - shift < v.size()) out[k] = v[k - shift];
+  }
+  return out;
+}
+
+// estimate_frf judges each hit from statistics gathered in its own passes over the channels; the
+// reports must equal assess_hit's on the same (converted, shifted, windowed) channels, whether
+// the record is in SI or in volts and whether the trigger alignment moved it.
+TEST(FrfReference, HitReportsEqualAssessHitOnTheSameChannels) {
+  for (int variant = 0; variant < 3; ++variant) {
+    auto hits = noisy_hits();
+    hits[1].force.segment(400, 40) += 0.4 * hits[1].force.segment(102, 40);  // a double hit
+    const double volts_per_n = 0.0225;
+    const double volts_per_si = 0.31;
+    if (variant == 2) {
+      for (auto& h : hits) {
+        h.force_unit = ChannelUnit::kVolt;
+        h.response_unit = ChannelUnit::kVolt;
+        h.force_sensitivity_v_per_n = volts_per_n;
+        h.response_sensitivity_v_per_si = volts_per_si;
+        h.force *= volts_per_n;
+        h.response *= volts_per_si;
+      }
+    }
+    FrfOptions options;
+    options.align_trigger = variant == 1;
+    options.pretrigger_samples = 40;
+    options.exp_window_final_value = 0.1;
+    options.force_window_fraction = 0.05;
+    auto result = estimate_frf(hits, options);
+    ASSERT_TRUE(result) << result.error().message;
+    std::vector<double> peaks;
+    std::vector<Eigen::VectorXd> forces, responses;
+    for (const auto& h : hits) {
+      forces.push_back(variant == 2 ? Eigen::VectorXd(h.force * (1.0 / volts_per_n)) : h.force);
+      responses.push_back(variant == 2 ? Eigen::VectorXd(h.response * (1.0 / volts_per_si))
+                                       : h.response);
+      peaks.push_back(forces.back().cwiseAbs().maxCoeff());
+    }
+    std::vector<double> sorted = peaks;
+    std::sort(sorted.begin(), sorted.end());
+    const double median_peak = sorted[1];
+    const double decay = -std::log(options.exp_window_final_value) * kFs / (kN - 1);
+    for (std::size_t h = 0; h < hits.size(); ++h) {
+      Eigen::VectorXd force = forces[h];
+      Eigen::VectorXd response = responses[h];
+      if (options.align_trigger) {
+        Eigen::Index trigger = 0;
+        while (std::abs(force[trigger]) < options.trigger_level_fraction * peaks[h]) ++trigger;
+        const Eigen::Index shift = options.pretrigger_samples - trigger;
+        ASSERT_NE(shift, 0);
+        force = shifted(force, shift);
+        response = shifted(response, shift);
+      }
+      for (Eigen::Index k = 0; k < kN; ++k) {
+        response[k] *= std::exp(-decay * static_cast<double>(k) / kFs);
+      }
+      const ImpactRecord& record = hits[h];
+      const HitQualityReport expected =
+          assess_hit(record, force, response, median_peak, options.quality);
+      const HitQualityReport& got = result->hits[h];
+      const std::string where = "variant " + std::to_string(variant) + " hit " + std::to_string(h);
+      EXPECT_EQ(got.assessment.accepted, expected.assessment.accepted) << where;
+      EXPECT_EQ(got.assessment.reason, expected.assessment.reason) << where;
+      EXPECT_EQ(got.assessment.peak_force_n, expected.assessment.peak_force_n) << where;
+      EXPECT_EQ(got.peak_index, expected.peak_index) << where;
+      EXPECT_EQ(got.trigger_index, expected.trigger_index) << where;
+      EXPECT_EQ(got.second_pulse_ratio, expected.second_pulse_ratio) << where;
+      EXPECT_EQ(got.second_pulse_delay_s, expected.second_pulse_delay_s) << where;
+      EXPECT_EQ(got.spectral_dip_ratio, expected.spectral_dip_ratio) << where;
+      EXPECT_EQ(got.force_clipped_samples, expected.force_clipped_samples) << where;
+      EXPECT_EQ(got.response_clipped_samples, expected.response_clipped_samples) << where;
+      EXPECT_EQ(got.force_snr, expected.force_snr) << where;
+      EXPECT_EQ(got.response_tail_ratio, expected.response_tail_ratio) << where;
+    }
+    EXPECT_EQ(result->hits[1].assessment.reason, "double_hit") << "variant " << variant;
+  }
 }
 
 // Scalar definitions of the hit statistics the vectorised scans compute.
