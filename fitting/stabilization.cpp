@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
+#include "fitting/internal/lsfd_gram.hpp"
 #include "fitting/lsfd.hpp"
 
 namespace redmill::fitting {
@@ -46,6 +48,17 @@ std::vector<Cluster> cluster(std::vector<const DiagramPole*> poles, double width
   return out;
 }
 
+// The LSFD residues of one order's poles: from the partial-fraction Gram matrix where it
+// applies, else (and as the reference) estimate_residues.
+std::optional<std::vector<ResidueModel>> order_residues(const FrfBand& band,
+                                                        const std::vector<Pole>& poles, bool gram) {
+  if (gram) {
+    if (auto models = internal::estimate_residues_gram(band, poles)) return models;
+  }
+  if (auto models = estimate_residues(band, poles)) return std::move(*models);
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::size_t StabilizationDiagram::stable_count() const {
@@ -70,7 +83,7 @@ StabilizationDiagram build_stabilization_diagram(const FrfBand& band, const Pole
     if (use_residue && !sweep.poles[i].empty()) {
       if (from_model) {
         residues = sweep.residues[i];
-      } else if (auto models = estimate_residues(band, sweep.poles[i])) {
+      } else if (auto models = order_residues(band, sweep.poles[i], options.lsfd_gram)) {
         for (std::size_t j = 0; j < residues.size(); ++j) {
           for (std::size_t o = 0; o < models->size(); ++o) {
             residues[j](static_cast<Eigen::Index>(o)) = (*models)[o].residues[j];

@@ -31,6 +31,11 @@ struct StabilizationOptions {
   double residue_tolerance = 0.05;  // relative; <= 0 turns the residue criterion off
   // kLsfd by default: with kModel 3 of the 270 bundled-campaign fits lose the 1200 Hz mode.
   ResidueSource residue_source = ResidueSource::kLsfd;
+  // kLsfd: solve each order's LSFD from its Gram matrix built by partial fractions
+  // (fitting/internal/lsfd_gram.hpp: O(bins) per pole instead of per pair of basis columns).
+  // Receptance only; other forms, and orders whose scaled normal matrix is ill-conditioned, take
+  // the QR of estimate_residues. false: estimate_residues for every order (the reference).
+  bool lsfd_gram = true;
 };
 
 struct DiagramPole {
