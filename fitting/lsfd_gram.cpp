@@ -39,57 +39,77 @@ std::optional<std::vector<ResidueModel>> estimate_residues_gram(const FrfBand& b
   }
   // Cauchy basis e_c(u_k) = 1 / (u_k - c), split into real and imaginary parts, one bin at a
   // time as arrays over the poles (the compiler vectorises them), never stored: each bin adds
-  // its terms to T = sum_k e(u_k) and to the products E^H Z with Z = [L, Y] (L = x^-2, the lower
-  // residual's basis): (e_re - i e_im)(z_re + i z_im).
+  // its terms to T = sum_k e(u_k) and to E^H Y = sum_k (e_re - i e_im)(y_re + i y_im).
   const Eigen::ArrayXd c_dr = -c.real().array();
   const Eigen::ArrayXd c_dr2 = c_dr.square();
   const Eigen::ArrayXd c_im = c.imag().array();
-  const Eigen::Index n_z = 1 + band.frfs();
-  Eigen::ArrayXd di(n_cauchy), inverse(n_cauchy), e_re(n_cauchy), e_im(n_cauchy);
+  const Eigen::Index n_frfs = band.frfs();
+  Eigen::ArrayXd e_re(n_cauchy), e_im(n_cauchy);
   Eigen::ArrayXd t_re = Eigen::ArrayXd::Zero(n_cauchy), t_im = Eigen::ArrayXd::Zero(n_cauchy);
-  Eigen::ArrayXXd ez_re = Eigen::ArrayXXd::Zero(n_cauchy, n_z);
-  Eigen::ArrayXXd ez_im = Eigen::ArrayXXd::Zero(n_cauchy, n_z);
+  Eigen::ArrayXXd ey_re = Eigen::ArrayXXd::Zero(n_cauchy, n_frfs);
+  Eigen::ArrayXXd ey_im = Eigen::ArrayXXd::Zero(n_cauchy, n_frfs);
+  // The lower residual's basis L = x^-2, x = sigma_w + u, and the sums S1 = sum 1 / x,
+  // S2 = sum 1 / x^2 its products with the Cauchy columns follow from.
   Eigen::VectorXcd lower(n_bins);
-  Eigen::MatrixXcd y(n_bins, band.frfs());
+  Complex s1(0.0, 0.0), s2(0.0, 0.0);
+  Eigen::MatrixXcd y(n_bins, n_frfs);
   for (Eigen::Index b = 0; b < n_bins; ++b) {
     const Eigen::Index k = bins[static_cast<std::size_t>(b)];
     const double omega = kTwoPi * band.f_hz(k);
-    di = omega - c_im;
-    inverse = (c_dr2 + di.square()).inverse();
-    e_re = c_dr * inverse;
-    e_im = -di * inverse;
-    t_re += e_re;
-    t_im += e_im;
-    // 1 / x^2 = conj(x)^2 / |x|^4 (|x| >= 2 pi f > 0 on usable bins).
-    const Complex x(band.exp_window_decay_per_s, omega);
-    const double x_norm = std::norm(x);
-    lower(b) = std::conj(x) * std::conj(x) / (x_norm * x_norm);
-    y.row(b) = band.values.row(k);
-    for (Eigen::Index q = 0; q < n_z; ++q) {
-      const Complex z = q == 0 ? lower(b) : y(b, q - 1);
-      ez_re.col(q) += e_re * z.real() + e_im * z.imag();
-      ez_im.col(q) += e_re * z.imag() - e_im * z.real();
+    {
+      // One fused loop over the poles (plain arrays: the compiler vectorises it).
+      const double* const dr = c_dr.data();
+      const double* const dr2 = c_dr2.data();
+      const double* const im = c_im.data();
+      double* const out_re = e_re.data();
+      double* const out_im = e_im.data();
+      double* const sum_re = t_re.data();
+      double* const sum_im = t_im.data();
+      for (Eigen::Index j = 0; j < n_cauchy; ++j) {
+        const double d_im = omega - im[j];
+        const double inv = 1.0 / (dr2[j] + d_im * d_im);
+        out_re[j] = dr[j] * inv;
+        out_im[j] = -d_im * inv;
+        sum_re[j] += out_re[j];
+        sum_im[j] += out_im[j];
+      }
     }
+    y.row(b) = band.values.row(k);
+    for (Eigen::Index q = 0; q < n_frfs; ++q) {
+      const Complex z = y(b, q);
+      ey_re.col(q) += e_re * z.real() + e_im * z.imag();
+      ey_im.col(q) += e_re * z.imag() - e_im * z.real();
+    }
+    // 1 / x = conj(x) / |x|^2 (|x| >= 2 pi f > 0 on usable bins).
+    const Complex x(band.exp_window_decay_per_s, omega);
+    const Complex inverse_x = std::conj(x) / std::norm(x);
+    lower(b) = inverse_x * inverse_x;
+    s1 += inverse_x;
+    s2 += lower(b);
   }
   Eigen::VectorXcd t(n_cauchy);
   t.real() = t_re.matrix();
   t.imag() = t_im.matrix();
-  // M = E^H E by partial fractions.
-  Eigen::MatrixXcd m(n_cauchy, n_cauchy);
+  Eigen::MatrixXcd e_y(n_cauchy, n_frfs);
+  e_y.real() = ey_re.matrix();
+  e_y.imag() = ey_im.matrix();
+  // E^H L: sum_k conj(e_c) / x^2 = -sum_k 1 / ((u + conj c)(u + sigma_w)^2), by partial fractions
+  // A / (u + conj c) - A / (u + sigma_w) + C / (u + sigma_w)^2 with A = 1 / (sigma_w - conj c)^2,
+  // C = 1 / (conj c - sigma_w) (|conj c - sigma_w| >= -Re c > 0), and
+  // sum_k 1 / (u_k + conj c) = -conj(T(c)).
+  Eigen::VectorXcd e_lower(n_cauchy);
   for (Eigen::Index a = 0; a < n_cauchy; ++a) {
-    m(a, a) = t(a).real() / (-c(a).real());
-    for (Eigen::Index b = a + 1; b < n_cauchy; ++b) {
-      const Complex denominator = c(b) + std::conj(c(a));  // Re < 0: never zero
-      m(a, b) = -(t(b) + std::conj(t(a))) * std::conj(denominator) / std::norm(denominator);
-      m(b, a) = std::conj(m(a, b));
-    }
+    const Complex d = std::conj(c(a)) - band.exp_window_decay_per_s;
+    const Complex inverse_d = std::conj(d) / std::norm(d);
+    const Complex coefficient_a = inverse_d * inverse_d;
+    e_lower(a) = -(coefficient_a * (-std::conj(t(a)) - s1) + inverse_d * s2);
   }
-  // Products with the residual columns and the right-hand sides, summed directly.
-  Eigen::MatrixXcd e_lower_y(n_cauchy, n_z);
-  e_lower_y.real() = ez_re.matrix();
-  e_lower_y.imag() = ez_im.matrix();
-  const Eigen::VectorXcd e_lower = e_lower_y.col(0);
-  const auto e_y = e_lower_y.rightCols(band.frfs());
+  // M = E^H E by partial fractions, entry by entry (never stored).
+  const auto m = [&c, &t](Eigen::Index a, Eigen::Index b) -> Complex {
+    if (a == b) return Complex(t(a).real() / (-c(a).real()), 0.0);
+    const Complex denominator = c(b) + std::conj(c(a));  // Re < 0: never zero
+    return -(t(b) + std::conj(t(a))) * std::conj(denominator) / std::norm(denominator);
+  };
   // Real normal equations of the stacked [Re; Im] system: G = Re(B^H B), rhs = Re(B^H Y), with
   // the modal columns B(2r) = e(s_r) + e(conj s_r), B(2r+1) = i e(s_r) - i e(conj s_r).
   // tau(col, u): the weight of Cauchy column 2 (col / 2) + u in modal column col.
@@ -100,25 +120,20 @@ std::optional<std::vector<ResidueModel>> estimate_residues_gram(const FrfBand& b
   };
   const Eigen::Index n_modal = 2 * n_modes;
   Eigen::MatrixXd g(n_cols, n_cols);
-  for (Eigen::Index a = 0; a < n_modal; ++a) {
-    const Eigen::Index ja = 2 * (a / 2);
-    for (Eigen::Index b = a; b < n_modal; ++b) {
-      const Eigen::Index jb = 2 * (b / 2);
-      // sum over u, v of conj(tau(a, u)) M(ja + u, jb + v) tau(b, v), real part, written out.
-      const Complex m11 = m(ja, jb), m12 = m(ja, jb + 1), m21 = m(ja + 1, jb),
-                    m22 = m(ja + 1, jb + 1);
-      double value = 0.0;
-      if (a % 2 == 0 && b % 2 == 0) {
-        value = (m11 + m12 + m21 + m22).real();
-      } else if (a % 2 == 0) {
-        value = -(m11 - m12 + m21 - m22).imag();
-      } else if (b % 2 == 0) {
-        value = (m11 + m12 - m21 - m22).imag();
-      } else {
-        value = (m11 - m12 - m21 + m22).real();
+  for (Eigen::Index r = 0; r < n_modes; ++r) {
+    for (Eigen::Index q = r; q < n_modes; ++q) {
+      // sum over u, v of conj(tau(a, u)) M(2r + u, 2q + v) tau(b, v), real part, written out
+      // for the four columns a = 2r, 2r + 1 and b = 2q, 2q + 1.
+      const Complex m11 = m(2 * r, 2 * q), m12 = m(2 * r, 2 * q + 1), m21 = m(2 * r + 1, 2 * q),
+                    m22 = m(2 * r + 1, 2 * q + 1);
+      const double block[2][2] = {{(m11 + m12 + m21 + m22).real(), -(m11 - m12 + m21 - m22).imag()},
+                                  {(m11 + m12 - m21 - m22).imag(), (m11 - m12 - m21 + m22).real()}};
+      for (int u = 0; u < 2; ++u) {
+        for (int v = 0; v < 2; ++v) {
+          g(2 * r + u, 2 * q + v) = block[u][v];
+          g(2 * q + v, 2 * r + u) = block[u][v];
+        }
       }
-      g(a, b) = value;
-      g(b, a) = value;
     }
   }
   Eigen::MatrixXd rhs(n_cols, band.frfs());
@@ -162,8 +177,8 @@ std::optional<std::vector<ResidueModel>> estimate_residues_gram(const FrfBand& b
   const Eigen::VectorXd d = g.diagonal().cwiseSqrt();
   if (!(d.minCoeff() > 0.0) || !d.allFinite()) return std::nullopt;
   const Eigen::VectorXd d_inv = d.cwiseInverse();
-  const Eigen::MatrixXd scaled = d_inv.asDiagonal() * g * d_inv.asDiagonal();
-  const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+  g = d_inv.asDiagonal() * g * d_inv.asDiagonal();       // coefficient-wise: no temporary
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(g);  // in place
   if (llt.info() != Eigen::Success) return std::nullopt;
   const Eigen::VectorXd pivots = llt.matrixLLT().diagonal();
   if (!(pivots.cwiseAbs2().minCoeff() > min_pivot)) return std::nullopt;
