@@ -167,9 +167,20 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
                   " differs from record 0 (" + std::string(to_string(first.response_quantity)) +
                   ")");
     }
+    // The force's finiteness check first (as every check, in the order the errors are named).
+    // A force already in SI gets it from its one pass: the block extrema the peak and the hit
+    // checks use, and the plain sum, not finite when a sample is not.
+    bool scanned = false;
     if (r.force_unit == ChannelUnit::kVolt) {
       if (auto ok = check_finite(r.force, where + ": force"); !ok) {
         return tl::unexpected(ok.error());
+      }
+    } else {
+      scanned = true;
+      if (!std::isfinite(scan_blocks(r.force.data(), n, force_blocks[h]))) {
+        if (auto ok = check_finite(r.force, where + ": force"); !ok) {
+          return tl::unexpected(ok.error());
+        }
       }
     }
     if (auto ok = check_finite(r.response, where + ": response"); !ok) {
@@ -202,14 +213,7 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
       responses[h] = r.response * response_scale;
       response_si[h] = &responses[h];
     }
-    // One pass over the SI force: its block extrema (the peak and the hit checks use them) and,
-    // for a force already in SI, the finiteness check of the raw samples.
-    const double force_sum = scan_blocks(force_si[h]->data(), n, force_blocks[h]);
-    if (force_si[h] == &r.force && !std::isfinite(force_sum)) {
-      if (auto ok = check_finite(r.force, where + ": force"); !ok) {
-        return tl::unexpected(ok.error());
-      }
-    }
+    if (!scanned) scan_blocks(force_si[h]->data(), n, force_blocks[h]);  // the scaled force
     peaks[h] = force_blocks[h].abs_max();
     if (!(peaks[h] > 0.0)) return fail(where + ": force is zero in every sample");
   }
