@@ -1,22 +1,21 @@
 // FRF estimation speed: five hits of 25 600 samples (1 s at 25.6 kHz) to an averaged H1 FRF with
-// coherence (target: under 20 ms). The baseline in the same run is the bare FFT work (ten real
-// FFTs of 25 600 samples), so the ratio says what the checks, windows and averaging cost on top
-// (docs/frf.md "Speed": figures before and after the shared plans and the reused workspace).
+// coherence (target: under 20 ms; issue #14 part 6: within 2x of the bare FFTs). The baseline in
+// the same run is the bare FFT work (ten real FFTs of 25 600 samples into one reused spectrum),
+// so the ratio says what the checks, windows and averaging cost on top (docs/frf.md "Speed").
 //
-// The FRF's result (f_hz, values, coherence: 400 kB for these records) is fresh memory at every
-// call. With glibc's default heap trimming, freeing one iteration's result hands those pages back
-// to the kernel, so the next iteration takes about a hundred page faults writing its result;
-// BM_FiveHitsToAveragedFrfHeapKept runs the same estimation with trimming off (mallopt, glibc
-// only), which is what a process that keeps its FRFs (campaign processing) or reuses its heap
-// sees. It runs last because the setting stays for the rest of the process.
+// BM_FiveHitsToAveragedFrfReused is the main comparison: estimate_frf into one FrfResult kept
+// across iterations, as the baseline keeps its spectrum. BM_FiveHitsToAveragedFrf is the
+// returning call: its result (f_hz, values, coherence: 400 kB for these records) is fresh memory
+// at every call, and with glibc's default heap trimming freeing it hands the pages back to the
+// kernel, so each call also pays the page faults of writing its result. Both run with the default
+// allocator; the ratios against the baseline (medians when repeated) are printed after the table.
 #include <benchmark/benchmark.h>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "modal/frf_estimation.hpp"
@@ -68,6 +67,20 @@ void BM_FiveHitsToAveragedFrf(benchmark::State& state) {
 }
 BENCHMARK(BM_FiveHitsToAveragedFrf)->Unit(benchmark::kMillisecond);
 
+void BM_FiveHitsToAveragedFrfReused(benchmark::State& state) {
+  const auto hits = five_hits();
+  redmill::FrfOptions options;
+  options.force_window_fraction = 0.01;
+  options.exp_window_final_value = 0.01;
+  redmill::FrfResult result;
+  for (auto _ : state) {
+    const auto ok = redmill::estimate_frf(hits, options, result);
+    if (!ok || result.accepted != 5) state.SkipWithError("hits not accepted");
+    benchmark::DoNotOptimize(result.frf.values.data());
+  }
+}
+BENCHMARK(BM_FiveHitsToAveragedFrfReused)->Unit(benchmark::kMillisecond);
+
 void BM_BaselineTenFfts(benchmark::State& state) {
   const auto hits = five_hits();
   Eigen::VectorXcd spectrum;
@@ -83,15 +96,48 @@ void BM_BaselineTenFfts(benchmark::State& state) {
 }
 BENCHMARK(BM_BaselineTenFfts)->Unit(benchmark::kMillisecond);
 
-#if defined(__GLIBC__)
-void BM_FiveHitsToAveragedFrfHeapKept(benchmark::State& state) {
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  BM_FiveHitsToAveragedFrf(state);
-}
-BENCHMARK(BM_FiveHitsToAveragedFrfHeapKept)->Unit(benchmark::kMillisecond);
-#endif
+// The console table, then each estimation's time over the baseline's from the same run (the
+// median of the repetitions when there are several).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const std::string name = run.run_name.function_name;
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (run.run_type == Run::RT_Iteration && !from_median_[name]) {
+        times_[name] = {run.GetAdjustedCPUTime(), run.GetAdjustedRealTime()};
+      } else if (median) {
+        times_[name] = {run.GetAdjustedCPUTime(), run.GetAdjustedRealTime()};
+        from_median_[name] = true;
+      }
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const auto baseline = times_.find("BM_BaselineTenFfts");
+    if (baseline == times_.end()) return;
+    for (const char* name : {"BM_FiveHitsToAveragedFrfReused", "BM_FiveHitsToAveragedFrf"}) {
+      const auto it = times_.find(name);
+      if (it == times_.end()) continue;
+      std::printf("%s / BM_BaselineTenFfts: %.2fx CPU (%.3f / %.3f ms), %.2fx wall\n", name,
+                  it->second.first / baseline->second.first, it->second.first,
+                  baseline->second.first, it->second.second / baseline->second.second);
+    }
+  }
+
+ private:
+  std::map<std::string, std::pair<double, double>> times_;  // CPU, wall
+  std::map<std::string, bool> from_median_;
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

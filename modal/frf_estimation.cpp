@@ -129,6 +129,13 @@ std::complex<double> frf_conversion_factor(ResponseQuantity measured, FrfForm fo
 
 Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
                                  const FrfOptions& options) {
+  FrfResult result;
+  if (auto ok = estimate_frf(records, options, result); !ok) return tl::unexpected(ok.error());
+  return result;
+}
+
+Expected<void> estimate_frf(const std::vector<ImpactRecord>& records, const FrfOptions& options,
+                            FrfResult& result) {
   if (auto valid = options.validate(); !valid) return tl::unexpected(valid.error());
   if (records.empty()) return fail("no records to estimate an FRF from");
   const ImpactRecord& first = records.front();
@@ -266,8 +273,11 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   RealFft& force_fft = *w.force_fft;
   RealFft& response_fft = *w.response_fft;
 
-  FrfResult result;
+  // Every field of `result` is written below (its vectors resized in place: the same size as
+  // the last call's keeps their storage).
   result.hits.resize(records.size());
+  result.accepted = 0;
+  result.message.clear();
   const Eigen::Index bins = n / 2 + 1;
   Eigen::VectorXd& gff = w.gff;
   Eigen::VectorXd& gxx = w.gxx;
@@ -399,12 +409,15 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   frf.windows.exp_window_decay_per_s = decay_per_s;
   frf.averages = result.accepted;
   if (result.accepted == 0) {
+    frf.f_hz.resize(0);
+    frf.values.resize(0);
+    frf.coherence.resize(0);
     result.message = "no hit accepted:";
     for (std::size_t h = 0; h < result.hits.size(); ++h) {
       result.message += " record " + std::to_string(h) + " " + result.hits[h].assessment.reason +
                         (h + 1 < result.hits.size() ? "," : "");
     }
-    return result;
+    return {};
   }
 
   Eigen::Index last = bins - 1;
@@ -416,9 +429,6 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   const bool divides = derivative_order(options.form) < derivative_order(first.response_quantity);
   const Eigen::Index begin = divides ? 1 : 0;
   const Eigen::Index count = std::max<Eigen::Index>(0, last - begin + 1);
-  frf.f_hz.resize(count);
-  frf.values.resize(count);
-  frf.coherence.resize(count);
   const int power = derivative_order(options.form) - derivative_order(first.response_quantity);
   // frf_conversion_factor per bin with its power hoisted out of the loop, written out in real
   // arithmetic (the same operations as the std::complex ones, without their NaN-recovery
@@ -455,15 +465,43 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   }
   const double* const factor_re = w.factor_re.data();
   const double* const factor_im = w.factor_im.data();
-  double* const values = reinterpret_cast<double*>(frf.values.data());
-  double* const f_hz = frf.f_hz.data();
-  double* const coherence = frf.coherence.data();
   const double* const g_ff = gff.data() + begin;
   const double* const g_xx = gxx.data() + begin;
   const double* const g_re = gfx_re.data() + begin;
   const double* const g_im = gfx_im.data() + begin;
-  std::copy(w.bin_hz.data(), w.bin_hz.data() + count, f_hz);
-  for (Eigen::Index j = 0; j < count; ++j) {
+  // The estimate at output bin j (the operations of the loops below, in the same order).
+  const auto value_at = [&](Eigen::Index j) {
+    std::complex<double> h;
+    if (options.estimator == FrfEstimator::kH1) {
+      h = {g_re[j] / g_ff[j], g_im[j] / g_ff[j]};
+    } else if (options.estimator == FrfEstimator::kH2) {
+      h = gxx[begin + j] / std::conj(gfx[begin + j]);
+    } else {
+      // Hv, total least squares; the two algebraically equal forms avoid the cancellation in
+      // d + root when d < 0.
+      const Eigen::Index k = begin + j;
+      const double d = gxx[k] - gff[k];
+      const double root = std::sqrt(d * d + 4.0 * std::norm(gfx[k]));
+      h = d > 0.0 ? (d + root) / (2.0 * std::conj(gfx[k])) : 2.0 * gfx[k] / (root - d);
+    }
+    return std::complex<double>(h.real() * factor_re[j] - h.imag() * factor_im[j],
+                                h.real() * factor_im[j] + h.imag() * factor_re[j]);
+  };
+  // A bin where the estimator's denominator vanishes (no force energy: G_ff = 0 for H1, G_fx = 0
+  // for H2 / Hv; with an even record a band-limited pulse can have none at Nyquist) gives 0 / 0 =
+  // NaN. Such bins at the top of the grid are dropped, so the grid stays uniform and every value
+  // is finite; an FRF with undefined bins inside its band is left for the fitter to report. They
+  // are found before the output is sized, so a caller's storage of the same size is kept.
+  Eigen::Index kept = count;
+  while (kept > 0 && !std::isfinite(std::abs(value_at(kept - 1)))) --kept;
+  frf.f_hz.resize(kept);
+  frf.values.resize(kept);
+  frf.coherence.resize(kept);
+  double* const values = reinterpret_cast<double*>(frf.values.data());
+  double* const f_hz = frf.f_hz.data();
+  double* const coherence = frf.coherence.data();
+  std::copy(w.bin_hz.data(), w.bin_hz.data() + kept, f_hz);
+  for (Eigen::Index j = 0; j < kept; ++j) {
     const double denominator = g_ff[j] * g_xx[j];
     const double gfx_norm = g_re[j] * g_re[j] + g_im[j] * g_im[j];
     const double ratio = gfx_norm / denominator;  // min(1, ratio) written as a select
@@ -471,41 +509,20 @@ Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
   }
   if (options.estimator == FrfEstimator::kH1) {
     // Split arrays in, one straight loop: the compiler vectorises it for the baseline ISA.
-    for (Eigen::Index j = 0; j < count; ++j) {
+    for (Eigen::Index j = 0; j < kept; ++j) {
       const double h_re = g_re[j] / g_ff[j];
       const double h_im = g_im[j] / g_ff[j];
       values[2 * j] = h_re * factor_re[j] - h_im * factor_im[j];
       values[2 * j + 1] = h_re * factor_im[j] + h_im * factor_re[j];
     }
   } else {
-    for (Eigen::Index j = 0; j < count; ++j) {
-      const Eigen::Index k = begin + j;
-      std::complex<double> h;
-      if (options.estimator == FrfEstimator::kH2) {
-        h = gxx[k] / std::conj(gfx[k]);
-      } else {
-        // Hv, total least squares; the two algebraically equal forms avoid the cancellation in
-        // d + root when d < 0.
-        const double d = gxx[k] - gff[k];
-        const double root = std::sqrt(d * d + 4.0 * std::norm(gfx[k]));
-        h = d > 0.0 ? (d + root) / (2.0 * std::conj(gfx[k])) : 2.0 * gfx[k] / (root - d);
-      }
-      values[2 * j] = h.real() * factor_re[j] - h.imag() * factor_im[j];
-      values[2 * j + 1] = h.real() * factor_im[j] + h.imag() * factor_re[j];
+    for (Eigen::Index j = 0; j < kept; ++j) {
+      const std::complex<double> value = value_at(j);
+      values[2 * j] = value.real();
+      values[2 * j + 1] = value.imag();
     }
   }
-  // A bin where the estimator's denominator vanishes (no force energy: G_ff = 0 for H1, G_fx = 0
-  // for H2 / Hv; with an even record a band-limited pulse can have none at Nyquist) gives 0 / 0 =
-  // NaN. Such bins at the top of the grid are dropped, so the grid stays uniform and every value
-  // is finite; an FRF with undefined bins inside its band is left for the fitter to report.
-  Eigen::Index kept = count;
-  while (kept > 0 && !std::isfinite(std::abs(frf.values[kept - 1]))) --kept;
-  if (kept < count) {
-    frf.f_hz.conservativeResize(kept);
-    frf.values.conservativeResize(kept);
-    frf.coherence.conservativeResize(kept);
-  }
-  return result;
+  return {};
 }
 
 Expected<FrfResult> estimate_posture_frf(const Campaign& campaign, int posture_index,

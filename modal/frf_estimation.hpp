@@ -69,6 +69,14 @@ struct FrfResult {
 // missing sensitivities. Every error names the record by its position.
 Expected<FrfResult> estimate_frf(const std::vector<ImpactRecord>& records,
                                  const FrfOptions& options = {});
+// The same estimate written into `out`, for repeated estimation: every field of `out` is
+// overwritten (nothing of a previous result survives), and its vectors are resized in place, so
+// an `out` reused for FRFs of the same length and band keeps its storage instead of allocating
+// about 16 bytes per bin (400 kB for a 25 600-sample record) per call. Gives bit for bit what
+// the returning overload gives (that one calls this). On error `out` is left in an unspecified
+// but valid state.
+Expected<void> estimate_frf(const std::vector<ImpactRecord>& records, const FrfOptions& options,
+                            FrfResult& out);
 
 // Conversion factor from a measured response quantity to an FRF form at omega (rad/s):
 // (sigma + i omega)^(p_form - p_quantity) with p = 0 for displacement / receptance, 1 for

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <cstring>
 #include <random>
 
 #include "modal/frf_estimation.hpp"
@@ -298,6 +301,145 @@ TEST(HitQualityReference, PeakSecondPulseAndFlatTopsEqualScalarScans) {
               reference_flat_top(record.response, options.flat_top_tolerance))
         << "variant " << variant;
   }
+}
+
+// The reusing overload (estimate_frf into the caller's FrfResult) against the returning one, bit
+// for bit, over successive calls into ONE result whose lengths, bands, hit counts, estimators,
+// forms and windows change from call to call, including a call where no hit is accepted: any
+// field or element left over from the previous call fails it.
+std::uint64_t bits(double value) { return std::bit_cast<std::uint64_t>(value); }
+
+template <class Vector>
+void expect_same_bits(const Vector& reused, const Vector& returned, const std::string& what) {
+  ASSERT_EQ(reused.size(), returned.size()) << what;
+  if (returned.size() == 0) return;
+  EXPECT_EQ(
+      0, std::memcmp(reused.data(), returned.data(),
+                     sizeof(typename Vector::Scalar) * static_cast<std::size_t>(returned.size())))
+      << what;
+}
+
+void expect_same_result(const FrfResult& reused, const FrfResult& returned,
+                        const std::string& call) {
+  EXPECT_EQ(reused.accepted, returned.accepted) << call;
+  EXPECT_EQ(reused.message, returned.message) << call;
+  expect_same_bits(reused.frf.f_hz, returned.frf.f_hz, call + " f_hz");
+  expect_same_bits(reused.frf.values, returned.frf.values, call + " values");
+  expect_same_bits(reused.frf.coherence, returned.frf.coherence, call + " coherence");
+  EXPECT_EQ(reused.frf.form, returned.frf.form) << call;
+  EXPECT_EQ(reused.frf.estimator, returned.frf.estimator) << call;
+  EXPECT_EQ(reused.frf.excitation_direction, returned.frf.excitation_direction) << call;
+  EXPECT_EQ(reused.frf.response_direction, returned.frf.response_direction) << call;
+  EXPECT_EQ(bits(reused.frf.windows.force_window_fraction),
+            bits(returned.frf.windows.force_window_fraction))
+      << call;
+  EXPECT_EQ(bits(reused.frf.windows.exp_window_final_value),
+            bits(returned.frf.windows.exp_window_final_value))
+      << call;
+  EXPECT_EQ(bits(reused.frf.windows.exp_window_decay_per_s),
+            bits(returned.frf.windows.exp_window_decay_per_s))
+      << call;
+  EXPECT_EQ(reused.frf.averages, returned.frf.averages) << call;
+  ASSERT_EQ(reused.hits.size(), returned.hits.size()) << call;
+  for (std::size_t h = 0; h < returned.hits.size(); ++h) {
+    const HitQualityReport& a = reused.hits[h];
+    const HitQualityReport& b = returned.hits[h];
+    const std::string hit = call + " hit " + std::to_string(h);
+    EXPECT_EQ(a.assessment.accepted, b.assessment.accepted) << hit;
+    EXPECT_EQ(a.assessment.reason, b.assessment.reason) << hit;
+    EXPECT_EQ(bits(a.assessment.peak_force_n), bits(b.assessment.peak_force_n)) << hit;
+    EXPECT_EQ(a.peak_index, b.peak_index) << hit;
+    EXPECT_EQ(a.trigger_index, b.trigger_index) << hit;
+    EXPECT_EQ(bits(a.second_pulse_ratio), bits(b.second_pulse_ratio)) << hit;
+    EXPECT_EQ(bits(a.second_pulse_delay_s), bits(b.second_pulse_delay_s)) << hit;
+    EXPECT_EQ(bits(a.spectral_dip_ratio), bits(b.spectral_dip_ratio)) << hit;
+    EXPECT_EQ(a.force_clipped_samples, b.force_clipped_samples) << hit;
+    EXPECT_EQ(a.response_clipped_samples, b.response_clipped_samples) << hit;
+    EXPECT_EQ(bits(a.force_snr), bits(b.force_snr)) << hit;
+    EXPECT_EQ(bits(a.response_tail_ratio), bits(b.response_tail_ratio)) << hit;
+  }
+}
+
+std::vector<ImpactRecord> hits_of_length(int n, int count, ResponseQuantity quantity) {
+  const auto system = testing::two_dof_system();
+  std::vector<ImpactRecord> hits;
+  std::mt19937 rng(static_cast<unsigned>(n + count));
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int h = 0; h < count; ++h) {
+    ImpactRecord r = testing::simulate_hit(system, {{0.010 + 0.001 * h, 0.0040, 100.0 - 10.0 * h}},
+                                           kFs, n, quantity);
+    r.pretrigger_samples = 50;
+    const double force_sd = 1e-3 * r.force.cwiseAbs().maxCoeff();
+    const double response_sd = 1e-3 * r.response.cwiseAbs().maxCoeff();
+    for (int k = 0; k < n; ++k) {
+      r.force[k] += force_sd * noise(rng);
+      r.response[k] += response_sd * noise(rng);
+    }
+    hits.push_back(std::move(r));
+  }
+  return hits;
+}
+
+TEST(FrfReuse, SuccessiveCallsIntoOneResultEqualTheReturningCallBitForBit) {
+  struct Call {
+    int n;
+    int hits;
+    ResponseQuantity quantity;
+    FrfEstimator estimator;
+    FrfForm form;
+    double exp_final;
+    double force_fraction;
+    double max_frequency_hz;
+    bool align_trigger;
+    double min_peak_force_n;  // above every peak: no hit accepted
+  };
+  const Call calls[] = {
+      {kN, 3, ResponseQuantity::kAcceleration, FrfEstimator::kH1, FrfForm::kReceptance, 0.05, 0.05,
+       0.0, false, 0.0},
+      {4096, 2, ResponseQuantity::kAcceleration, FrfEstimator::kH2, FrfForm::kMobility, 0.3, 0.2,
+       1000.0, true, 0.0},
+      {kN, 3, ResponseQuantity::kAcceleration, FrfEstimator::kH1, FrfForm::kReceptance, 0.05, 0.05,
+       0.0, false, 1e9},
+      {8192, 3, ResponseQuantity::kDisplacement, FrfEstimator::kHv, FrfForm::kAccelerance, 1.0, 0.0,
+       0.0, true, 0.0},
+      {kN, 1, ResponseQuantity::kAcceleration, FrfEstimator::kH1, FrfForm::kReceptance, 0.1, 0.1,
+       0.0, true, 0.0},
+      {kN, 3, ResponseQuantity::kAcceleration, FrfEstimator::kH1, FrfForm::kReceptance, 0.05, 0.05,
+       0.0, false, 0.0},
+  };
+  FrfResult reused;
+  int with_frf = 0;
+  for (std::size_t c = 0; c < std::size(calls); ++c) {
+    const Call& call = calls[c];
+    const auto hits = hits_of_length(call.n, call.hits, call.quantity);
+    FrfOptions options;
+    options.estimator = call.estimator;
+    options.form = call.form;
+    options.exp_window_final_value = call.exp_final;
+    options.force_window_fraction = call.force_fraction;
+    options.max_frequency_hz = call.max_frequency_hz;
+    options.align_trigger = call.align_trigger;
+    options.quality.min_peak_force_n = call.min_peak_force_n;
+    const auto returned = estimate_frf(hits, options);
+    ASSERT_TRUE(returned) << returned.error().message;
+    const auto ok = estimate_frf(hits, options, reused);
+    ASSERT_TRUE(ok) << ok.error().message;
+    expect_same_result(reused, *returned, "call " + std::to_string(c));
+    with_frf += returned->ok() ? 1 : 0;
+    if (call.min_peak_force_n > 0.0) {
+      EXPECT_FALSE(returned->ok());
+    }
+  }
+  EXPECT_EQ(with_frf, 5);  // the sequence really alternates FRFs with a call that has none
+  // An error leaves `reused` valid; the next call overwrites it completely.
+  const auto hits = hits_of_length(kN, 2, ResponseQuantity::kAcceleration);
+  std::vector<ImpactRecord> bad = hits;
+  bad[1].response[7] = std::nan("");
+  EXPECT_FALSE(estimate_frf(bad, FrfOptions{}, reused));
+  const auto returned = estimate_frf(hits, FrfOptions{});
+  ASSERT_TRUE(returned);
+  ASSERT_TRUE(estimate_frf(hits, FrfOptions{}, reused));
+  expect_same_result(reused, *returned, "after an error");
 }
 
 }  // namespace
