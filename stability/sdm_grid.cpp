@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "modal/constants.hpp"
+#include "stability/sdm_steps.hpp"
 
 namespace redmill::stability {
 namespace {
@@ -18,14 +19,6 @@ bool any_in_cut(const MillingJob& job, const Engagement& arc, double t_s) {
     }
   }
   return false;
-}
-
-double highest_frequency_hz(const MillingJob& job) {
-  double f = 0.0;
-  for (const auto& m : job.modes.x) f = std::max(f, m.natural_frequency_hz);
-  for (const auto& m : job.modes.y) f = std::max(f, m.natural_frequency_hz);
-  for (const auto& m : job.modes.oriented) f = std::max(f, m.mode.natural_frequency_hz);
-  return f;
 }
 
 }  // namespace
@@ -84,7 +77,8 @@ int StepGrid::cutting_steps() const {
 
 int automatic_cutting_steps(const MillingJob& job, const SdmOptions& options,
                             double cutting_time_s) {
-  const double wanted = options.steps_per_mode_period * highest_frequency_hz(job) * cutting_time_s;
+  const double wanted =
+      options.steps_per_mode_period * highest_mode_frequency_hz(job) * cutting_time_s;
   // Capped so that absurd inputs (a mode at 1e9 Hz) cannot overflow or exhaust memory.
   constexpr double kMaxSteps = 20000.0;
   return std::max(options.min_cutting_steps, int(std::ceil(std::min(wanted, kMaxSteps))));

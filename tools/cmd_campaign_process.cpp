@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "modal/frf_estimation.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/terminal.hpp"
+#include "tools/work_limit.hpp"
 
 namespace redmill::cli {
 namespace {
@@ -27,8 +29,28 @@ struct Args {
   std::string input, out, report, estimator = "H1", method = "lsce", band, near;
   double force_window = 0.0, exp_window = 1.0;
   int max_order = 40, threads = 2;
-  bool keep_bad_hits = false;
+  bool keep_bad_hits = false, allow_large = false;
 };
+
+// FRF lines the fits see: one FRF per posture and direction, the lines of its records within the
+// fit band.
+double fitted_lines(const Campaign& campaign, const fitting::FitOptions& fit) {
+  std::vector<char> seen;
+  double lines = 0.0;
+  for (const auto& record : campaign.records) {
+    const auto key = static_cast<std::size_t>(std::max(record.posture_index, 0)) * 9 +
+                     static_cast<std::size_t>(record.excitation_direction) * 3 +
+                     static_cast<std::size_t>(record.response_direction);
+    if (key >= seen.size()) seen.resize(key + 1, 0);
+    if (seen[key] || !(record.sample_rate_hz > 0.0)) continue;
+    seen[key] = 1;
+    const double nyquist_hz = record.sample_rate_hz / 2.0;
+    const double hi_hz = fit.band_hi_hz > 0.0 ? std::min(fit.band_hi_hz, nyquist_hz) : nyquist_hz;
+    const double in_band = std::clamp((hi_hz - fit.band_lo_hz) / nyquist_hz, 0.0, 1.0);
+    lines += (static_cast<double>(record.force.size()) / 2.0 + 1.0) * in_band;
+  }
+  return lines;
+}
 
 void run(const Args& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -62,6 +84,16 @@ void run(const Args& a) {
   if (!a.near.empty()) fit.selection.near_hz = number_list(a.near, "--near-hz");
   if (auto valid = fit.validate(); !valid) throw CommandError(valid.error().message);
   if (a.threads < 1) throw CommandError(fmt::format("--threads {}: must be >= 1", a.threads));
+  {
+    // The cost model of `redmill fit --max-order` (tools/cmd_fit.cpp): 0.13 s for the sweep up
+    // to order 40 of 2000 FRF lines, growing as max_order^2.5 (checked: the bundled campaign at
+    // order 60 took 10.5 s of CPU, the model says 8.6 s; one thread's time, as an upper bound).
+    constexpr double kSecondsAtOrder40Per2000Lines = 0.13;
+    check_work({"--max-order", static_cast<double>(a.max_order), 120.0,
+                kSecondsAtOrder40Per2000Lines * fitted_lines(*campaign, fit) / 2000.0 *
+                    std::pow(a.max_order / 40.0, 2.5)},
+               a.allow_large);
+  }
 
   fitting::CampaignProcessOptions process;
   process.frf = frf_options;
@@ -145,6 +177,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--near-hz", a->near, "Modes near F1,F2,... (default: automatic)");
   cmd->add_option("--max-order", a->max_order, "Highest model order")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Fitting threads")->capture_default_str();
+  add_allow_large_flag(cmd, a->allow_large);
   cmd->callback([a] { run(*a); });
 }
 

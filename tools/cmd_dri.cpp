@@ -26,6 +26,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/dri_plot.hpp"
 #include "tools/gnuplot_plot.hpp"
+#include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 #include "tools/tool_tip_frf.hpp"
 #include "tools/work_limit.hpp"
@@ -137,6 +138,8 @@ void run(const DriArgs& a) {
   if (std::isfinite(a.runout_phase_deg)) {
     options.forced.runout.phase_rad = a.runout_phase_deg * std::numbers::pi / 180.0;
   }
+
+  check_sdm_work(job->job, job->sdm, {a.job, "cut.spindle_rpm"}, a.allow_large);
 
   stability::DynamicResponseWorkspace workspace;
   Expected<stability::DynamicResponseSummary> summary;

@@ -12,6 +12,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/lobes_plot.hpp"
+#include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 #include "tools/tool_tip_frf.hpp"
 #include "tools/work_limit.hpp"
@@ -81,6 +82,15 @@ void setup(CLI::App& root) {
     check_work({*job_path + ": lobes.rpm_points", static_cast<double>(options.rpm_points), 20000.0,
                 kSecondsPerRpmPoint * options.rpm_points},
                *allow_large);
+    if (!sampled) {
+      // The slowest speed of the sweep needs the most automatic steps (the longest cut per tooth).
+      stability::MillingJob slowest = job->job;
+      slowest.cut.spindle_rpm = options.rpm_min;
+      slowest.cut.axial_depth_m = options.depth_max_m;
+      check_sdm_work(slowest, job->sdm,
+                     {*job_path, "lobes.rpm_min", kSdmSolvesPerLobeSpeed * options.rpm_points},
+                     *allow_large);
+    }
     if (sampled) {
       if (!job->job.modes.empty()) {
         throw CommandError(*job_path +

@@ -34,6 +34,7 @@
 #include "tools/optimize_plots.hpp"
 #include "tools/optimize_run.hpp"
 #include "tools/terminal.hpp"
+#include "tools/work_limit.hpp"
 
 namespace redmill::cli {
 namespace {
@@ -69,6 +70,7 @@ void setup(CLI::App& root) {
   auto no_smooth = std::make_shared<bool>(false);
   auto no_plots = std::make_shared<bool>(false);
   auto map_file = std::make_shared<std::string>();
+  auto allow_large = std::make_shared<bool>(false);
   command->add_option("--job", *job_file,
                       "Job TOML (docs/interface.md \"Job files\": the cut tables + robot, "
                       "map|campaign, [path], [gamma]); without it the bundled synthetic "
@@ -79,10 +81,13 @@ void setup(CLI::App& root) {
   command->add_option("--threads", *threads, "Worker threads (0 = all cores)");
   command->add_flag("--no-smooth", *no_smooth, "Per-point optimum (gamma.smooth = false)");
   command->add_flag("--no-plots", *no_plots, "Do not draw the plots (nor write their .dat/.gp)");
+  add_allow_large_flag(command, *allow_large);
   command->callback([=] {
     OptimizeRun run = job_file->empty() ? bundled_optimize_example(*map_file)
                                         : read_optimize_job(*job_file, *map_file);
     auto& job = run.job;
+    check_run_sdm_work(run, static_cast<double>(job.path.size() * job.options.gamma_grid().size()),
+                       !*no_plots, *allow_large);
     run.sources.map = run.map ? &*run.map : nullptr;  // `run` no longer moves
     if (*threads >= 0) job.options.threads = *threads;
     if (*no_smooth) job.options.smooth = false;

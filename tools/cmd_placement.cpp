@@ -127,6 +127,10 @@ void setup(CLI::App& root) {
     if (*threads >= 0) job.options.threads = *threads;
     if (*no_smooth) job.options.smooth = false;
     options.gamma = job.options;
+    check_run_sdm_work(run,
+                       static_cast<double>(options.placement_count() * job.path.size() *
+                                           job.options.gamma_grid().size()),
+                       false, *allow_large);
     const planner::PlannerInputs inputs = planner_inputs(run);
     // After the first placement the whole search's time is known; a search of hours stops there.
     const auto bar = terminal_progress_bar("placement");

@@ -6,7 +6,9 @@
 #include "stability/job_file.hpp"
 #include "stability/sdm.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
+#include "tools/work_limit.hpp"
 
 namespace redmill::cli {
 namespace {
@@ -16,12 +18,15 @@ void setup(CLI::App& root) {
       "stability", "Spectral radius of the milling Floquet map (semi-discretization) at one cut");
   auto job_path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto allow_large = std::make_shared<bool>(false);
   cmd->add_option("--job", *job_path, "Stability job (TOML, docs/interface.md \"Job files\")")
       ->required();
   cmd->add_option("--out", *out, "Write the JSON here instead of standard output");
-  cmd->callback([job_path, out] {
+  add_allow_large_flag(cmd, *allow_large);
+  cmd->callback([job_path, out, allow_large] {
     auto job = stability::read_job_file(*job_path);
     if (!job) throw CommandError(job.error().message);
+    check_sdm_work(job->job, job->sdm, {*job_path, "cut.spindle_rpm"}, *allow_large);
     auto result = stability::sdm_stability(job->job, job->sdm);
     if (!result) throw CommandError(*job_path + ": " + result.error().message);
     const auto mu = result->critical_multiplier;

@@ -1,5 +1,6 @@
 #include "tools/optimize_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include "modal/constants.hpp"
 #include "planner/planner_models.hpp"
 #include "planner/posture_map_source.hpp"
+#include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 
 namespace redmill::cli {
@@ -38,6 +40,16 @@ void load_map(OptimizeRun& run) {
   }
   run.map = std::move(loaded.map);
   run.sources.map_source = std::move(loaded.description);
+}
+
+double highest_map_frequency_hz(const idw::PostureMap& map) {
+  double f = 0.0;
+  for (const auto& sample : map.samples()) {
+    for (const auto& modes : sample.modes) {
+      for (const auto& mode : modes) f = std::max(f, mode.natural_frequency_hz);
+    }
+  }
+  return f;
 }
 
 // The bundled datasets folder: $REDMILL_DATASETS, else the source tree's datasets/ (a build-tree
@@ -151,6 +163,25 @@ planner::PlannerInputs planner_inputs(const OptimizeRun& run) {
     inputs.reach = planner::reach_from_map(*run.map);
   }
   return inputs;
+}
+
+void check_run_sdm_work(const OptimizeRun& run, double nodes, bool lobe_plot, bool allow_large) {
+  const auto& job = run.job;
+  if (!run.map || !job.has_cut || !job.options.dynamics) return;
+  stability::MillingJob at_cut = job.cut.job;
+  Mode highest;
+  highest.natural_frequency_hz = highest_map_frequency_hz(*run.map);
+  at_cut.modes = {{highest}, {highest}};
+  check_sdm_work(at_cut, job.options.sdm, {run.sources.job, "cut.spindle_rpm", nodes}, allow_large);
+  if (!lobe_plot) return;
+  const auto& lobes = job.cut.lobes;
+  stability::MillingJob slowest = at_cut;
+  slowest.cut.spindle_rpm = lobes.rpm_min;
+  slowest.cut.axial_depth_m = lobes.depth_max_m;
+  check_sdm_work(
+      slowest, job.options.sdm,
+      {run.sources.job, "lobes.rpm_min", 2.0 * kSdmSolvesPerLobeSpeed * lobes.rpm_points},
+      allow_large);
 }
 
 }  // namespace redmill::cli

@@ -40,4 +40,10 @@ OptimizeRun read_optimize_job(const std::filesystem::path& file, const std::stri
 // The bundled example of `redmill optimize` without --job (docs/interface.md).
 OptimizeRun bundled_optimize_example(const std::string& map_override);
 
+// The SDM step cap (tools/sdm_work_limit.hpp) for a run of `nodes` (point, gamma) spectral radii
+// at the job's cut, plus with `lobe_plot` the two lobe diagrams of the first point. The steps
+// follow from the map's highest natural frequency (the planner's modes at every posture come
+// from the map). Nothing to check for a kinematics-only run.
+void check_run_sdm_work(const OptimizeRun& run, double nodes, bool lobe_plot, bool allow_large);
+
 }  // namespace redmill::cli

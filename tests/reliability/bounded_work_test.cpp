@@ -109,5 +109,70 @@ TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
   EXPECT_FALSE(fs::exists(dir / "m.json"));
 }
 
+// The SDM's steps per tooth period: explicit (a dense solve of 3 000 steps: about a day) and
+// automatic (a lobe sweep from 1 000 rpm on two 50 kHz modes: 20 000 steps at every speed), in
+// every command that reaches the SDM; a single quick Krylov solve at many steps still runs.
+TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
+  TemporaryFolder dir;
+  const std::string two_modes = kLobesJob;
+  const std::string cut = two_modes.substr(0, two_modes.find("[lobes]"));
+  write_text(dir / "dense.toml", cut + "[sdm]\nsteps = 3000\nsolver = \"dense\"\n");
+  for (const std::string command : {"stability", "dri"}) {
+    const Outcome r = run_redmill(dir.path(), {command, "--job", "dense.toml", "--out", "r.json"});
+    expect_capped(r, "dense.toml: sdm.steps (dense solver) = 3 000", "300");
+    // 1e-9 s x 3000^4: about 22 h.
+    EXPECT_NE(r.err.find("about 2"), std::string::npos) << describe(r);
+    EXPECT_NE(r.err.find(" h;"), std::string::npos) << describe(r);
+    EXPECT_FALSE(fs::exists(dir / "r.json"));
+  }
+  std::string high = cut;
+  for (std::size_t at = high.find("f_hz = 250.0"); at != std::string::npos;
+       at = high.find("f_hz = 250.0")) {
+    high.replace(at, 12, "f_hz = 50000.0");
+  }
+  write_text(dir / "high.toml",
+             high + "[lobes]\nrpm_min = 1000\nrpm_max = 16000\nrpm_points = 400\n");
+  const Outcome lobes = run_redmill(dir.path(), {"lobes", "--job", "high.toml", "--out", "l.csv"});
+  expect_capped(lobes,
+                "high.toml: sdm steps (automatic, for the 50000 Hz mode at lobes.rpm_min = 1000) "
+                "= 20 000",
+                "10 000");
+  EXPECT_FALSE(fs::exists(dir / "l.csv"));
+  // One solve at the same automatic steps is quick: it runs.
+  const Outcome one = run_redmill(dir.path(), {"stability", "--job", "high.toml"});
+  EXPECT_EQ(one.exit_code, 0) << describe(one);
+  // optimize and placement: the steps at every (point, gamma) node, from the map's modes.
+  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
+                                     "--gamma-min-deg", "-20", "--gamma-max-deg", "20", "--hits",
+                                     "1", "--bad-hit-every", "0"})
+                .exit_code,
+            0);
+  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
+  ASSERT_EQ(
+      run_redmill(dir.path(), {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code,
+      0);
+  const fs::path cell = redmill::testing::datasets_dir() / "paper_cell";
+  write_text(dir / "opt.toml", "robot = \"" + (cell / "robot.toml").string() +
+                                   "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
+                                   (cell / "slots.csv").string() + "\"\n" +
+                                   cut.substr(0, cut.find("[[modes.x]]")) +
+                                   "[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = 10\n"
+                                   "[sdm]\nsteps = 20000\n");
+  expect_capped(run_redmill(dir.path(), {"optimize", "--job", "opt.toml", "--out", "o"}),
+                "opt.toml: sdm.steps = 20 000", "10 000");
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  expect_capped(run_redmill(dir.path(),
+                            {"placement", "--job", "opt.toml", "--out", "pl", "--x-mm", "0:10:3"}),
+                "opt.toml: sdm.steps = 20 000", "10 000");
+  EXPECT_FALSE(fs::exists(dir / "pl"));
+
+  // campaign process --max-order, as fit's.
+  expect_capped(run_redmill(dir.path(),
+                            {"campaign", "process", "c.h5", "--out", "q.h5", "--max-order", "300"}),
+                "--max-order = 300", "120");
+  EXPECT_FALSE(fs::exists(dir / "q.h5"));
+  EXPECT_TRUE(temporaries_in(dir.path()).empty());
+}
+
 }  // namespace
 }  // namespace redmill::reliability

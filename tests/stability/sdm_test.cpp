@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "stability/internal/sdm_grid.hpp"
+#include "stability/sdm_steps.hpp"
 #include "tests/stability/stability_fixtures.hpp"
 
 namespace redmill::stability {
@@ -97,6 +98,33 @@ TEST(Sdm, GridHasNodesOnEntryAndExit) {
   const double cutting = (arc.exit_rad - arc.entry_rad) / omega;
   EXPECT_EQ(automatic_cutting_steps(job, automatic, cutting),
             int(std::ceil(automatic.steps_per_mode_period * 922.0 * cutting)));
+}
+
+// The count a command caps before solving is the count the solver then uses: automatic (which
+// grows with the highest mode and the cutting time) and explicit, with and without a helix.
+TEST(Sdm, StepCountBeforeSolvingIsTheSolversCount) {
+  MillingJob job = two_direction_job();
+  EXPECT_DOUBLE_EQ(highest_mode_frequency_hz(job), 1400.0);
+  for (double helix_deg : {0.0, 30.0}) {
+    job.tool.helix_rad = helix_deg * std::numbers::pi / 180.0;
+    job.axial_slices = helix_deg > 0.0 ? 4 : 1;
+    for (int steps : {0, 37, 400}) {
+      for (double rpm : {2000.0, 7000.0}) {
+        job.cut.spindle_rpm = rpm;
+        SdmOptions options;
+        options.steps = steps;
+        const auto solved = sdm_stability(job, options);
+        ASSERT_TRUE(solved) << solved.error().message;
+        EXPECT_EQ(sdm_steps_per_period(job, options), solved->steps)
+            << "steps " << steps << " rpm " << rpm << " helix " << helix_deg;
+      }
+    }
+  }
+  // Automatic steps at a slower speed (longer cut per tooth) are more.
+  job.cut.spindle_rpm = 2000.0;
+  const int slow = sdm_steps_per_period(job, {});
+  job.cut.spindle_rpm = 7000.0;
+  EXPECT_GT(slow, sdm_steps_per_period(job, {}));
 }
 
 TEST(Sdm, BadInputNamesTheKey) {
