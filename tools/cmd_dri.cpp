@@ -26,6 +26,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/dri_plot.hpp"
 #include "tools/gnuplot_plot.hpp"
+#include "tools/progress_heartbeat.hpp"
 #include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 #include "tools/tool_tip_frf.hpp"
@@ -35,6 +36,10 @@ namespace redmill::cli {
 namespace {
 
 using stability::DriDefinition;
+
+// Measured: the wall profile costs about 2.3e-6 s x revolutions^2 (3000 revolutions: 21 s, the
+// example job, Release); 1000 revolutions take about 2 s.
+constexpr double kSecondsPerRevolutionSquared = 2.3e-6;
 
 struct DriArgs {
   std::string job;
@@ -114,9 +119,6 @@ void run(const DriArgs& a) {
   }
   if (a.revolutions != 0) options.surface.revolutions = a.revolutions;
   {
-    // Measured: the wall profile costs about 2.3e-6 s x revolutions^2 (3000 revolutions: 21 s,
-    // the example job, Release); 1000 revolutions take about 2 s.
-    constexpr double kSecondsPerRevolutionSquared = 2.3e-6;
     const double revolutions = options.surface.revolutions;
     check_work({a.revolutions != 0 ? "--revolutions" : a.job + ": dri.revolutions", revolutions,
                 1000.0, kSecondsPerRevolutionSquared * revolutions * revolutions},
@@ -149,12 +151,15 @@ void run(const DriArgs& a) {
                        ": modes: missing (give [[modes.x]] / [[modes.y]], or --frf-x / --frf-y)");
   }
   ToolTipFrfs frfs;
-  if (sampled) {
-    frfs = read_tool_tip_frfs(a.frf_x, a.frf_y);
-    summary = stability::dynamic_response(job->job, frfs.frf, options, workspace);
-  } else {
-    summary = stability::dynamic_response(job->job, options, workspace);
-  }
+  if (sampled) frfs = read_tool_tip_frfs(a.frf_x, a.frf_y);
+  const auto progress = terminal_progress_bar("dri");
+  const double revolutions = options.surface.revolutions;
+  with_heartbeat(progress, fmt::format("forced response and walls, {} revolutions", revolutions),
+                 kSecondsPerRevolutionSquared * revolutions * revolutions, [&] {
+                   summary =
+                       sampled ? stability::dynamic_response(job->job, frfs.frf, options, workspace)
+                               : stability::dynamic_response(job->job, options, workspace);
+                 });
   if (!summary) throw CommandError(a.job + ": " + summary.error().message);
   const auto& s = *summary;
 
@@ -162,7 +167,9 @@ void run(const DriArgs& a) {
   double spectral_radius = std::nan("");
   bool stable = false;
   if (!job->job.modes.x.empty() || !job->job.modes.y.empty()) {
-    auto result = stability::sdm_stability(job->job, job->sdm);
+    const SdmSolveSize size = sdm_solve_size(job->job, job->sdm);
+    auto result = with_heartbeat(progress, size.description, size.estimated_s,
+                                 [&] { return stability::sdm_stability(job->job, job->sdm); });
     if (!result) throw CommandError(a.job + ": " + result.error().message);
     spectral_radius = result->spectral_radius;
     stable = result->stable;

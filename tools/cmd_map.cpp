@@ -360,14 +360,18 @@ void setup_gamma_plot(CLI::App& map) {
     robot::IkOptions options;
     options.keep_out_of_limits = false;
     options.jacobian_measures = false;
+    const auto progress = terminal_progress_bar("gamma-plot");
+    const std::size_t steps = 2 * gammas_deg.size();  // the IK, then the predictions
     for (double g : gammas_deg) {
       gammas_rad.push_back(g * kRadPerDeg);
       ik.push_back(robot::solve_cl_point(*robot, point, gammas_rad.back(), options));
+      if (ik.size() % 256 == 0) report(progress, {"inverse kinematics", ik.size(), steps});
     }
     const auto choices = robot::choose_along_gamma(ik, gammas_rad);
     int feasible = 0, far = 0;
     std::vector<GammaStiffnessRow> plot_rows;
     for (std::size_t i = 0; i < gammas_deg.size(); ++i) {
+      if (i % 256 == 0) report(progress, {"map predictions", gammas_deg.size() + i, steps});
       csv << format_number(gammas_deg[i]) << ',';
       plot_rows.push_back({gammas_deg[i], choices[i].selected()});
       if (!choices[i].selected()) {

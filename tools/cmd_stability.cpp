@@ -6,6 +6,7 @@
 #include "stability/job_file.hpp"
 #include "stability/sdm.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/progress_heartbeat.hpp"
 #include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 #include "tools/work_limit.hpp"
@@ -27,7 +28,10 @@ void setup(CLI::App& root) {
     auto job = stability::read_job_file(*job_path);
     if (!job) throw CommandError(job.error().message);
     check_sdm_work(job->job, job->sdm, {*job_path, "cut.spindle_rpm"}, *allow_large);
-    auto result = stability::sdm_stability(job->job, job->sdm);
+    const SdmSolveSize size = sdm_solve_size(job->job, job->sdm);
+    auto result =
+        with_heartbeat(terminal_progress_bar("stability"), size.description, size.estimated_s,
+                       [&] { return stability::sdm_stability(job->job, job->sdm); });
     if (!result) throw CommandError(*job_path + ": " + result.error().message);
     const auto mu = result->critical_multiplier;
     nlohmann::json json = {

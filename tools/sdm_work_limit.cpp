@@ -26,16 +26,28 @@ double sdm_solve_seconds(stability::SdmEigenSolver solver, int steps, int modes)
   return kSecondsPerStepAt2Modes * m * std::pow(std::max(1.0, modes / 2.0), 1.3);
 }
 
+SdmSolveSize sdm_solve_size(const stability::MillingJob& job,
+                            const stability::SdmOptions& options) {
+  SdmSolveSize size;
+  size.steps = stability::sdm_steps_per_period(job, options);
+  const int modes =
+      static_cast<int>(job.modes.x.size() + job.modes.y.size() + job.modes.oriented.size());
+  size.estimated_s = sdm_solve_seconds(options.eigen_solver, size.steps, modes);
+  const bool dense = options.eigen_solver == stability::SdmEigenSolver::kDense;
+  size.description =
+      fmt::format("sdm solve, {} steps per tooth period{}", size.steps, dense ? " (dense)" : "");
+  return size;
+}
+
 void check_sdm_work(const stability::MillingJob& job, const stability::SdmOptions& options,
                     const SdmWorkload& load, bool allow_large) {
   if (allow_large || job.modes.empty()) return;
-  const int steps = stability::sdm_steps_per_period(job, options);
+  const SdmSolveSize size = sdm_solve_size(job, options);
+  const int steps = size.steps;
   const bool dense = options.eigen_solver == stability::SdmEigenSolver::kDense;
   const int limit = dense ? kSdmDenseStepLimit : kSdmKrylovStepLimit;
   if (steps <= limit) return;
-  const int modes =
-      static_cast<int>(job.modes.x.size() + job.modes.y.size() + job.modes.oriented.size());
-  const double seconds = load.solves * sdm_solve_seconds(options.eigen_solver, steps, modes);
+  const double seconds = load.solves * size.estimated_s;
   if (seconds <= kSdmQuickSeconds) return;
   const std::string solver = dense ? " (dense solver)" : "";
   const std::string name =

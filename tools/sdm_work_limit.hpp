@@ -27,6 +27,15 @@ inline constexpr double kSdmSolvesPerLobeSpeed = 20.0;
 // Estimated seconds of one spectral radius at `steps` per tooth period with `modes` modes.
 double sdm_solve_seconds(stability::SdmEigenSolver solver, int steps, int modes);
 
+// One solve of `job` (validated, with modes) under `options`: its steps per tooth period, the
+// estimated seconds and "sdm solve, 320 steps per tooth period (dense)" for progress lines.
+struct SdmSolveSize {
+  int steps = 0;
+  double estimated_s = 0.0;
+  std::string description;
+};
+SdmSolveSize sdm_solve_size(const stability::MillingJob& job, const stability::SdmOptions& options);
+
 struct SdmWorkload {
   std::string source;     // the job file, as the user named it
   std::string speed_key;  // where the spindle speed of `job` comes from: "cut.spindle_rpm", ...

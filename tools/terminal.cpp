@@ -34,8 +34,10 @@ ProgressCallback terminal_progress_bar(const std::string& label) {
         std::fprintf(stderr, "redmill: %s: %zu/%zu (%.0f %%) %s\n", label.c_str(), p.done, p.total,
                      100.0 * static_cast<double>(p.done) / static_cast<double>(p.total),
                      p.stage.c_str());
-      } else {
+      } else if (p.done > 0) {
         std::fprintf(stderr, "redmill: %s: %zu done %s\n", label.c_str(), p.done, p.stage.c_str());
+      } else {
+        std::fprintf(stderr, "redmill: %s: %s\n", label.c_str(), p.stage.c_str());
       }
       std::fflush(stderr);
       return true;

@@ -43,5 +43,68 @@ threads = 1
   EXPECT_NE(r.err.find("/1400 ("), std::string::npos) << r.err;
 }
 
+// Computations that report no progress themselves (one SDM solve, dri's forced response and
+// walls) get a line every few seconds with the elapsed and the estimated time; gamma-plot counts
+// its gamma values.
+TEST(ProgressLines, LongStabilityDriAndGammaPlotRunsPrintProgressLines) {
+  redmill::testing::TemporaryFolder dir;
+  const std::string job = R"([tool]
+teeth = 3
+diameter_mm = 6.0
+[material]
+kt_n_per_mm2 = 1661.8
+kr_n_per_mm2 = 1240.8
+[cut]
+milling = "slot"
+feed_per_tooth_mm = 0.008
+spindle_rpm = 5000
+axial_depth_mm = 0.2
+[[modes.x]]
+f_hz = 250.0
+zeta = 0.04
+stiffness_n_per_m = 5.0e6
+[[modes.y]]
+f_hz = 250.0
+zeta = 0.04
+stiffness_n_per_m = 5.0e6
+)";
+  // A dense solve of 300 steps: about 8 s.
+  write_text(dir / "dense.toml", job + "[sdm]\nsteps = 300\nsolver = \"dense\"\n");
+  const Outcome solve = run_redmill(dir.path(), {"stability", "--job", "dense.toml"});
+  ASSERT_EQ(solve.exit_code, 0) << describe(solve);
+  EXPECT_NE(solve.err.find("redmill: stability: sdm solve, 300 steps per tooth period (dense): "),
+            std::string::npos)
+      << solve.err;
+  EXPECT_NE(solve.err.find(" in all\n"), std::string::npos) << solve.err;
+
+  // 1 500 revolutions of wall profile: about 5 s.
+  write_text(dir / "dri.toml", job);
+  const Outcome dri = run_redmill(
+      dir.path(), {"dri", "--job", "dri.toml", "--revolutions", "1500", "--allow-large"});
+  ASSERT_EQ(dri.exit_code, 0) << describe(dri);
+  EXPECT_NE(dri.err.find("redmill: dri: forced response and walls, 1500 revolutions: "),
+            std::string::npos)
+      << dri.err;
+
+  // 900 001 gamma values: about 15 s.
+  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
+                                     "--gamma-min-deg", "-20", "--gamma-max-deg", "20", "--hits",
+                                     "1", "--bad-hit-every", "0"})
+                .exit_code,
+            0);
+  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
+  ASSERT_EQ(
+      run_redmill(dir.path(), {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code,
+      0);
+  const Outcome curve = run_redmill(
+      dir.path(),
+      {"map", "gamma-plot", "--map", "m.h5", "--robot",
+       (redmill::testing::datasets_dir() / "paper_cell" / "robot.toml").string(), "--point-mm",
+       "935,-95,121.2", "--gamma-step-deg", "1e-4", "--out", "g.csv", "--allow-large"});
+  ASSERT_EQ(curve.exit_code, 0) << describe(curve);
+  EXPECT_NE(curve.err.find("redmill: gamma-plot: "), std::string::npos) << curve.err;
+  EXPECT_NE(curve.err.find("/1800002 ("), std::string::npos) << curve.err;
+}
+
 }  // namespace
 }  // namespace redmill::reliability
