@@ -16,6 +16,7 @@
 #include "modal/constants.hpp"
 #include "planner/campaign_design.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/terminal.hpp"
 #include "tools/work_limit.hpp"
 
@@ -100,7 +101,8 @@ void setup(CLI::App& root) {
   generate->add_option("--gamma-min-deg", a->gamma_min_deg, "Smallest gamma (default -40)");
   generate->add_option("--gamma-max-deg", a->gamma_max_deg, "Largest gamma (default 40)");
   generate->add_option("--gamma-step-deg", a->gamma_step_deg, "gamma step (default 10)");
-  generate->add_option("--hits", a->hits, "Good hits per posture and direction (default 3)");
+  generate->add_option("--hits", a->hits, "Good hits per posture and direction (default 3)")
+      ->check(finite_in(1.0, 1e9));
   generate->add_option("--bad-hit-every", a->bad_every,
                        "Plant one bad hit in every N-th (posture, direction); 0: none (default 5)");
   generate->add_flag("--no-spindle-mode", a->no_spindle_mode,

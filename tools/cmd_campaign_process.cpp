@@ -19,6 +19,7 @@
 #include "modal/campaign_io.hpp"
 #include "modal/frf_estimation.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/terminal.hpp"
 #include "tools/work_limit.hpp"
 
@@ -169,13 +170,16 @@ void setup(CLI::App& root) {
   cmd->add_option("--report", a->report, "Processing summary JSON (standard output when absent)");
   cmd->add_option("--estimator", a->estimator, "H1|H2|Hv")->capture_default_str();
   cmd->add_option("--force-window", a->force_window, "Force window: kept fraction of the record");
-  cmd->add_option("--exp-window", a->exp_window, "Exponential window value at the last sample");
+  cmd->add_option("--exp-window", a->exp_window, "Exponential window value at the last sample")
+      ->check(finite_in(0.0, 1.0, true));
   cmd->add_flag("--keep-bad-hits", a->keep_bad_hits, "Average rejected hits too");
   cmd->add_option("--method", a->method, "Pole estimator lsce|lscf")->capture_default_str();
   cmd->add_option("--band-hz", a->band,
                   "Fit band LO:HI in Hz (default 150:1600; 0:0 = the whole FRF)");
   cmd->add_option("--near-hz", a->near, "Modes near F1,F2,... (default: automatic)");
-  cmd->add_option("--max-order", a->max_order, "Highest model order")->capture_default_str();
+  cmd->add_option("--max-order", a->max_order, "Highest model order")
+      ->capture_default_str()
+      ->check(finite_in(2.0, 400.0));
   cmd->add_option("--threads", a->threads, "Fitting threads")->capture_default_str();
   add_allow_large_flag(cmd, a->allow_large);
   cmd->callback([a] { run(*a); });

@@ -25,6 +25,7 @@
 #include "stability/sdm.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/dri_plot.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/progress_heartbeat.hpp"
 #include "tools/sdm_work_limit.hpp"
@@ -51,6 +52,7 @@ struct DriArgs {
   std::string frf_x;
   std::string frf_y;
   std::string runout_um;
+  bool runout_given = false;  // --runout-um "" is a list of no values, not "not given"
   double eccentricity_um = std::nan("");
   double runout_phase_deg = std::nan("");
   bool allow_large = false;
@@ -124,7 +126,7 @@ void run(const DriArgs& a) {
                 1000.0, kSecondsPerRevolutionSquared * revolutions * revolutions},
                a.allow_large);
   }
-  if (!a.runout_um.empty()) {
+  if (a.runout_given) {
     options.forced.runout.radius_offsets_m.clear();
     for (double v : number_list(a.runout_um, "--runout-um")) {
       options.forced.runout.radius_offsets_m.push_back(v * 1e-6);
@@ -266,7 +268,10 @@ void setup(CLI::App& root) {
                   "Angle of the offset from tooth 1 (runout)")
       ->check(kFinite);
   add_allow_large_flag(cmd, a->allow_large);
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a, cmd] {
+    a->runout_given = cmd->count("--runout-um") > 0;
+    run(*a);
+  });
 }
 
 const bool registered = register_command("dri", setup);

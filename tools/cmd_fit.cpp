@@ -23,6 +23,7 @@
 #include "modal/uff58.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/fit_plots.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/modes_json.hpp"
 #include "tools/terminal.hpp"
@@ -367,7 +368,8 @@ void setup(CLI::App& root) {
                   "Modes to report, near these frequencies F1,F2,... (default: every cluster of "
                   "stable poles)");
   cmd->add_option("--max-order", a->max_order, "Highest model order of the sweep")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(2.0, 400.0));
   cmd->add_option("--method", a->method, "Pole estimator: lsce|lscf")->capture_default_str();
   cmd->add_option("--exp-window-decay-per-s", a->exp_decay,
                   "Decay rate sigma (1/s) of an exponential window to remove from the damping "

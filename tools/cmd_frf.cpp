@@ -13,6 +13,7 @@
 #include "modal/record_io.hpp"
 #include "modal/uff58.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/frf_plot.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/terminal.hpp"
@@ -203,7 +204,8 @@ void setup(CLI::App& root) {
                   "Keep the force over the first FRACTION of the record, zero after (0: none)");
   cmd->add_option("--exp-window", a->exp_window,
                   "Exponential window on the record: 1 at the first sample, FINAL_VALUE at the "
-                  "last (1: none); its decay rate goes to the report");
+                  "last (1: none); its decay rate goes to the report")
+      ->check(finite_in(0.0, 1.0, true));
   cmd->add_option("--report", a->report, "Per-hit acceptance and averages as JSON");
   cmd->add_option("--plot", a->plot, "Magnitude, phase and coherence plot (.svg or .png, gnuplot)");
   cmd->add_option("--posture", a->posture, "Campaign input: posture index (0-based)");

@@ -26,6 +26,7 @@
 #include "robot/opw_robot.hpp"
 #include "robot/robot_io.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/gamma_stiffness_plot.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/modes_json.hpp"
@@ -79,7 +80,9 @@ void setup_build(CLI::App& map) {
   cmd->add_option("--robot", a->robot,
                   "Robot TOML or URDF to record in the map (default: the robot the campaign "
                   "records)");
-  cmd->add_option("--power", a->power, "IDW power p in d^-p (paper: 1)")->capture_default_str();
+  cmd->add_option("--power", a->power, "IDW power p in d^-p (paper: 1)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--neighbours", a->neighbours, "IDW: nearest samples used (0 = all)")
       ->capture_default_str();
   cmd->add_option("--joint-weights", a->joint_weights,
@@ -91,6 +94,7 @@ void setup_build(CLI::App& map) {
   cmd->add_option("--kernel", a->kernel, "GP kernel: matern52 or se")->capture_default_str();
   cmd->add_flag("--gp-linear", a->gp_linear, "GP of the parameters themselves, not their logs");
   cmd->add_option("--gp-restarts", a->restarts, "GP hyperparameter fit restarts")
+      ->check(finite_in(1.0, 1e9))
       ->capture_default_str();
   cmd->add_flag("--use-ground-truth", a->use_ground_truth,
                 "Use the campaign's ground-truth modes (synthetic campaigns)");

@@ -4,8 +4,8 @@
 // lobe plot, placement) before it starts:
 //   "job.toml: sdm.steps (dense solver) = 3 000 would take about 22 h; the limit is 300; use
 //    --allow-large to go on"
-//   "job.toml: sdm steps (automatic, for the 50 000 Hz mode at lobes.rpm_min = 500) = 20 000
-//    would take about 3 h; the limit is 10 000; use --allow-large to go on"
+//   "job.toml: sdm steps (automatic, for the 50000 Hz mode at lobes.rpm_min = 1000) = 20 000
+//    would take about 53 min; the limit is 2 000; use --allow-large to go on"
 // A count beyond the cap stops the command only when the command's estimated time is above
 // kSdmQuickSeconds: one spectral radius at 20 000 steps takes a fraction of a second, a lobe
 // diagram at those steps hours.
@@ -16,7 +16,7 @@
 
 namespace redmill::cli {
 
-inline constexpr int kSdmKrylovStepLimit = 10000;
+inline constexpr int kSdmKrylovStepLimit = 2000;
 inline constexpr int kSdmDenseStepLimit = 300;
 inline constexpr double kSdmQuickSeconds = 10.0;
 // Spectral radii one spindle speed of the lobe search costs, in units of one solve at the

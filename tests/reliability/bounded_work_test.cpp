@@ -136,7 +136,7 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   expect_capped(lobes,
                 "high.toml: sdm steps (automatic, for the 50000 Hz mode at lobes.rpm_min = 1000) "
                 "= 20 000",
-                "10 000");
+                "2 000");
   EXPECT_FALSE(fs::exists(dir / "l.csv"));
   // One solve at the same automatic steps is quick: it runs.
   const Outcome one = run_redmill(dir.path(), {"stability", "--job", "high.toml"});
@@ -159,11 +159,11 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
                                    "[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = 10\n"
                                    "[sdm]\nsteps = 20000\n");
   expect_capped(run_redmill(dir.path(), {"optimize", "--job", "opt.toml", "--out", "o"}),
-                "opt.toml: sdm.steps = 20 000", "10 000");
+                "opt.toml: sdm.steps = 20 000", "2 000");
   EXPECT_FALSE(fs::exists(dir / "o"));
   expect_capped(run_redmill(dir.path(),
                             {"placement", "--job", "opt.toml", "--out", "pl", "--x-mm", "0:10:3"}),
-                "opt.toml: sdm.steps = 20 000", "10 000");
+                "opt.toml: sdm.steps = 20 000", "2 000");
   EXPECT_FALSE(fs::exists(dir / "pl"));
 
   // campaign process --max-order, as fit's.

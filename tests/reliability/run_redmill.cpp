@@ -6,9 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 extern char** environ;
 
@@ -22,7 +25,7 @@ bool have_strace() {
 }
 
 Outcome run_redmill(const fs::path& dir, const std::vector<std::string>& args,
-                    const std::vector<std::string>& strace_options) {
+                    const std::vector<std::string>& strace_options, double timeout_s) {
   const fs::path out_path = dir / ".run_stdout", err_path = dir / ".run_stderr";
   std::vector<std::string> words;
   if (!strace_options.empty()) {
@@ -69,7 +72,21 @@ Outcome run_redmill(const fs::path& dir, const std::vector<std::string>& args,
     return outcome;
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  if (timeout_s > 0.0) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        outcome.timed_out = true;
+        ::kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  } else {
+    waitpid(pid, &status, 0);
+  }
   if (WIFEXITED(status)) outcome.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) outcome.signal = WTERMSIG(status);
   outcome.out = slurp(out_path);

@@ -8,15 +8,17 @@
 namespace redmill::reliability {
 
 struct Outcome {
-  int exit_code = -1;  // when the process exited
-  int signal = 0;      // when a signal ended it
+  int exit_code = -1;      // when the process exited
+  int signal = 0;          // when a signal ended it
+  bool timed_out = false;  // killed after the timeout
   std::string out, err;
 };
 
 // `redmill args...` in `dir`; with `strace_options` non-empty, under `strace -f <options>` (with
-// `-o /dev/null` unless the options name an output).
+// `-o /dev/null` unless the options name an output). With timeout_s > 0 a run still going after
+// that long is killed (SIGKILL) and reported as timed_out.
 Outcome run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
-                    const std::vector<std::string>& strace_options = {});
+                    const std::vector<std::string>& strace_options = {}, double timeout_s = 0.0);
 
 bool have_strace();
 
