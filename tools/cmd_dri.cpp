@@ -25,7 +25,10 @@
 #include "stability/sdm.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/dri_plot.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/gnuplot_plot.hpp"
+#include "tools/progress_heartbeat.hpp"
+#include "tools/sdm_work_limit.hpp"
 #include "tools/terminal.hpp"
 #include "tools/tool_tip_frf.hpp"
 #include "tools/work_limit.hpp"
@@ -34,6 +37,10 @@ namespace redmill::cli {
 namespace {
 
 using stability::DriDefinition;
+
+// Measured: the wall profile costs about 2.3e-6 s x revolutions^2 (3000 revolutions: 21 s, the
+// example job, Release); 1000 revolutions take about 2 s.
+constexpr double kSecondsPerRevolutionSquared = 2.3e-6;
 
 struct DriArgs {
   std::string job;
@@ -45,6 +52,7 @@ struct DriArgs {
   std::string frf_x;
   std::string frf_y;
   std::string runout_um;
+  bool runout_given = false;  // --runout-um "" is a list of no values, not "not given"
   double eccentricity_um = std::nan("");
   double runout_phase_deg = std::nan("");
   bool allow_large = false;
@@ -113,15 +121,12 @@ void run(const DriArgs& a) {
   }
   if (a.revolutions != 0) options.surface.revolutions = a.revolutions;
   {
-    // Measured: the wall profile costs about 2.3e-6 s x revolutions^2 (3000 revolutions: 21 s,
-    // the example job, Release); 1000 revolutions take about 2 s.
-    constexpr double kSecondsPerRevolutionSquared = 2.3e-6;
     const double revolutions = options.surface.revolutions;
     check_work({a.revolutions != 0 ? "--revolutions" : a.job + ": dri.revolutions", revolutions,
                 1000.0, kSecondsPerRevolutionSquared * revolutions * revolutions},
                a.allow_large);
   }
-  if (!a.runout_um.empty()) {
+  if (a.runout_given) {
     options.forced.runout.radius_offsets_m.clear();
     for (double v : number_list(a.runout_um, "--runout-um")) {
       options.forced.runout.radius_offsets_m.push_back(v * 1e-6);
@@ -138,6 +143,8 @@ void run(const DriArgs& a) {
     options.forced.runout.phase_rad = a.runout_phase_deg * std::numbers::pi / 180.0;
   }
 
+  check_sdm_work(job->job, job->sdm, {a.job, "cut.spindle_rpm"}, a.allow_large);
+
   stability::DynamicResponseWorkspace workspace;
   Expected<stability::DynamicResponseSummary> summary;
   const bool sampled = !a.frf_x.empty() || !a.frf_y.empty();
@@ -146,12 +153,15 @@ void run(const DriArgs& a) {
                        ": modes: missing (give [[modes.x]] / [[modes.y]], or --frf-x / --frf-y)");
   }
   ToolTipFrfs frfs;
-  if (sampled) {
-    frfs = read_tool_tip_frfs(a.frf_x, a.frf_y);
-    summary = stability::dynamic_response(job->job, frfs.frf, options, workspace);
-  } else {
-    summary = stability::dynamic_response(job->job, options, workspace);
-  }
+  if (sampled) frfs = read_tool_tip_frfs(a.frf_x, a.frf_y);
+  const auto progress = terminal_progress_bar("dri");
+  const double revolutions = options.surface.revolutions;
+  with_heartbeat(progress, fmt::format("forced response and walls, {} revolutions", revolutions),
+                 kSecondsPerRevolutionSquared * revolutions * revolutions, [&] {
+                   summary =
+                       sampled ? stability::dynamic_response(job->job, frfs.frf, options, workspace)
+                               : stability::dynamic_response(job->job, options, workspace);
+                 });
   if (!summary) throw CommandError(a.job + ": " + summary.error().message);
   const auto& s = *summary;
 
@@ -159,7 +169,9 @@ void run(const DriArgs& a) {
   double spectral_radius = std::nan("");
   bool stable = false;
   if (!job->job.modes.x.empty() || !job->job.modes.y.empty()) {
-    auto result = stability::sdm_stability(job->job, job->sdm);
+    const SdmSolveSize size = sdm_solve_size(job->job, job->sdm);
+    auto result = with_heartbeat(progress, size.description, size.estimated_s,
+                                 [&] { return stability::sdm_stability(job->job, job->sdm); });
     if (!result) throw CommandError(a.job + ": " + result.error().message);
     spectral_radius = result->spectral_radius;
     stable = result->stable;
@@ -256,7 +268,10 @@ void setup(CLI::App& root) {
                   "Angle of the offset from tooth 1 (runout)")
       ->check(kFinite);
   add_allow_large_flag(cmd, a->allow_large);
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a, cmd] {
+    a->runout_given = cmd->count("--runout-um") > 0;
+    run(*a);
+  });
 }
 
 const bool registered = register_command("dri", setup);

@@ -26,6 +26,7 @@
 #include "robot/opw_robot.hpp"
 #include "robot/robot_io.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/flag_checks.hpp"
 #include "tools/gamma_stiffness_plot.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/modes_json.hpp"
@@ -79,7 +80,9 @@ void setup_build(CLI::App& map) {
   cmd->add_option("--robot", a->robot,
                   "Robot TOML or URDF to record in the map (default: the robot the campaign "
                   "records)");
-  cmd->add_option("--power", a->power, "IDW power p in d^-p (paper: 1)")->capture_default_str();
+  cmd->add_option("--power", a->power, "IDW power p in d^-p (paper: 1)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--neighbours", a->neighbours, "IDW: nearest samples used (0 = all)")
       ->capture_default_str();
   cmd->add_option("--joint-weights", a->joint_weights,
@@ -91,6 +94,7 @@ void setup_build(CLI::App& map) {
   cmd->add_option("--kernel", a->kernel, "GP kernel: matern52 or se")->capture_default_str();
   cmd->add_flag("--gp-linear", a->gp_linear, "GP of the parameters themselves, not their logs");
   cmd->add_option("--gp-restarts", a->restarts, "GP hyperparameter fit restarts")
+      ->check(finite_in(1.0, 1e9))
       ->capture_default_str();
   cmd->add_flag("--use-ground-truth", a->use_ground_truth,
                 "Use the campaign's ground-truth modes (synthetic campaigns)");
@@ -380,14 +384,18 @@ void setup_gamma_plot(CLI::App& map) {
     robot::IkOptions options;
     options.keep_out_of_limits = false;
     options.jacobian_measures = false;
+    const auto progress = terminal_progress_bar("gamma-plot");
+    const std::size_t steps = 2 * gammas_deg.size();  // the IK, then the predictions
     for (double g : gammas_deg) {
       gammas_rad.push_back(g * kRadPerDeg);
       ik.push_back(robot::solve_cl_point(*robot, point, gammas_rad.back(), options));
+      if (ik.size() % 256 == 0) report(progress, {"inverse kinematics", ik.size(), steps});
     }
     const auto choices = robot::choose_along_gamma(ik, gammas_rad);
     int feasible = 0, far = 0;
     std::vector<GammaStiffnessRow> plot_rows;
     for (std::size_t i = 0; i < gammas_deg.size(); ++i) {
+      if (i % 256 == 0) report(progress, {"map predictions", gammas_deg.size() + i, steps});
       csv << format_number(gammas_deg[i]) << ',';
       plot_rows.push_back({gammas_deg[i], choices[i].selected()});
       if (!choices[i].selected()) {
