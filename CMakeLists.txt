@@ -19,6 +19,24 @@ option(REDMILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(REDMILL_BUILD_SLOW_TESTS "Build the *_slow_test suites (label slow)" ON)
 option(REDMILL_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; own build folder, scripts/fuzz.sh)" OFF)
 
+# MPI (docs/mpi.md): `mpirun -np N redmill optimize|placement` shares the work among N ranks. On by
+# default when an MPI library is found; it stays private to the redmill executable.
+if(REDMILL_BUILD_TOOLS)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+set(redmill_mpi_default OFF)
+if(MPI_C_FOUND)
+  set(redmill_mpi_default ON)
+endif()
+option(REDMILL_MPI "Build redmill with MPI: mpirun -np N redmill optimize|placement shares the work"
+       ${redmill_mpi_default})
+if(REDMILL_MPI AND NOT REDMILL_BUILD_TOOLS)
+  set(REDMILL_MPI OFF)
+endif()
+if(REDMILL_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "REDMILL_MPI=ON but no MPI library was found (Debian: libopenmpi-dev)")
+endif()
+
 include(GNUInstallDirs)
 find_program(REDMILL_CCACHE ccache)
 if(REDMILL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

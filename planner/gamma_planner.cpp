@@ -12,6 +12,7 @@
 #include "modal/constants.hpp"
 #include "planner/cutting_frame.hpp"
 #include "planner/internal/layered_path.hpp"
+#include "planner/internal/plan_codec.hpp"
 #include "robot/branch_selection.hpp"
 #include "robot/cl_path.hpp"
 #include "robot/gamma_grid.hpp"
@@ -146,6 +147,9 @@ class NoteSet {
     for (const auto& [point, note] : notes_) out.push_back(note);
     return out;
   }
+  std::vector<std::pair<int, std::string>> entries() const {
+    return {notes_.begin(), notes_.end()};
+  }
 
  private:
   std::mutex mutex_;
@@ -224,31 +228,93 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
   }
 }
 
-bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options, GammaPlan& plan,
-                    const ProgressCallback& progress) {
+// A distributed sweep's end (PlannerInputs::group): this process's chunks go to the root, which
+// puts every process's nodes and notes into its plan; the other processes' plans are partial.
+// Returns false when some process was cancelled.
+Expected<bool> gather_sweep(ProcessGroup& group, const std::vector<PointRange>& chunks,
+                            bool finished, NoteSet& notes, GammaPlan& plan) {
+  const auto each_node = [&](int rank, const auto& visit) {
+    for (int c = 0; c < static_cast<int>(chunks.size()); ++c) {
+      if (!owned_by(c, rank, group.size())) continue;
+      for (int p = chunks[c].begin; p < chunks[c].end; ++p) {
+        for (auto& candidate : plan.candidates[static_cast<std::size_t>(p)]) visit(candidate);
+      }
+    }
+  };
+  ByteWriter out;
+  out.put(finished);
+  const auto local_notes = notes.entries();
+  out.put(static_cast<std::uint64_t>(local_notes.size()));
+  for (const auto& [point, note] : local_notes) {
+    out.put(point);
+    out.put(note);
+  }
+  each_node(group.rank(), [&](const GammaCandidate& candidate) { put(out, candidate); });
+  auto parts = group.gather_to_root(out.take());
+  if (!parts) return tl::unexpected(parts.error());
+  plan.ranks = group.size();
+  if (!group.root()) {
+    plan.partial = true;
+    return finished;
+  }
+  bool all_finished = finished;
+  for (int rank = 1; rank < group.size(); ++rank) {
+    ByteReader in((*parts)[static_cast<std::size_t>(rank)]);
+    bool rank_finished = false;
+    in.get(rank_finished);
+    all_finished = all_finished && rank_finished;
+    std::uint64_t note_count = 0;
+    in.get(note_count);
+    for (std::uint64_t n = 0; n < note_count && in.ok(); ++n) {
+      int point = 0;
+      std::string note;
+      in.get(point);
+      in.get(note);
+      notes.add(point, note);
+    }
+    each_node(rank, [&](GammaCandidate& candidate) { get(in, candidate); });
+    if (!in.complete()) {
+      return fail("the sweep results of rank " + std::to_string(rank) + " are damaged");
+    }
+  }
+  return all_finished;
+}
+
+Expected<bool> sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options,
+                              GammaPlan& plan, const ProgressCallback& progress) {
   std::vector<PointCut> cuts;
-  std::size_t node_count = 0;
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     cuts.push_back(plan.path[p].cutting() ? point_cut(inputs, plan.path[p])
                                           : PointCut{CuttingFrame{}, inputs.job});
     for (auto& candidate : plan.candidates[p]) {
-      if (!candidate.has_q) continue;
-      if (plan.path[p].cutting()) {
-        ++node_count;
-      } else {
+      if (candidate.has_q && !plan.path[p].cutting()) {
         candidate.objective = 0.0;  // a non-cutting move: kinematics only
       }
     }
   }
   // The unit of work is a chunk of consecutive points (node_chunks): a worker evaluates a whole
   // chunk in path order, so what one node may borrow from its neighbour stays inside the chunk
-  // and the results do not depend on the number of threads.
+  // and the results do not depend on the number of threads, nor on the processes of a group
+  // (each evaluates the chunks it owns).
   const std::vector<PointRange> chunks =
       node_chunks(static_cast<int>(plan.candidates.size()), options.chunk_points);
+  ProcessGroup* group =
+      inputs.group != nullptr && inputs.group->size() > 1 ? inputs.group : nullptr;
+  std::vector<std::size_t> owned;
+  std::size_t node_count = 0;
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    if (group != nullptr && !owned_by(static_cast<int>(c), group->rank(), group->size())) continue;
+    owned.push_back(c);
+    for (int p = chunks[c].begin; p < chunks[c].end; ++p) {
+      const auto point = static_cast<std::size_t>(p);
+      if (!plan.path[point].cutting()) continue;
+      for (const auto& candidate : plan.candidates[point]) node_count += candidate.has_q ? 1 : 0;
+    }
+  }
   NoteSet notes;
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(chunks.size())));
+  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(owned.size())));
   plan.threads = threads;
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
@@ -259,9 +325,10 @@ bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& optio
     const ResponseEvaluator response = inputs.response();
     for (;;) {
       if (stop.load()) return;
-      const std::size_t c = next.fetch_add(1);
-      if (c >= chunks.size()) return;
-      for (int p = chunks[c].begin; p < chunks[c].end && !stop.load(); ++p) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= owned.size()) return;
+      const PointRange& chunk = chunks[owned[k]];
+      for (int p = chunk.begin; p < chunk.end && !stop.load(); ++p) {
         const auto point = static_cast<std::size_t>(p);
         if (!plan.path[point].cutting()) continue;
         for (auto& candidate : plan.candidates[point]) {
@@ -281,8 +348,14 @@ bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& optio
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
   for (auto& thread : pool) thread.join();
+  bool finished = !stop.load();
+  if (group != nullptr) {
+    auto gathered = gather_sweep(*group, chunks, finished, notes, plan);
+    if (!gathered) return gathered;
+    finished = *gathered;
+  }
   for (auto& note : notes.take()) plan.notes.push_back(std::move(note));
-  return !stop.load();
+  return finished;
 }
 
 int per_point_best(const std::vector<GammaCandidate>& row) {
@@ -474,7 +547,15 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
   }
   sweep_kinematics(inputs, options, plan);
   if (options.dynamics) {
-    if (!sweep_dynamics(inputs, options, plan, progress)) {
+    const auto finished = sweep_dynamics(inputs, options, plan, progress);
+    if (!finished) return tl::unexpected(finished.error());
+    if (plan.partial) {
+      plan.message = "this process's share of the sweep went to rank 0";
+      plan.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return plan;
+    }
+    if (!*finished) {
       plan.cancelled = true;
       plan.message = "cancelled";
       return plan;

@@ -21,6 +21,7 @@
 #include "modal/constants.hpp"
 #include "modal/error.hpp"
 #include "modal/progress.hpp"
+#include "planner/process_group.hpp"
 #include "robot/cl_path.hpp"
 #include "robot/opw_robot.hpp"
 #include "stability/dynamic_response_index.hpp"
@@ -191,6 +192,10 @@ struct GammaPlan {
   std::vector<PointPlan> points;
   double total_cost = 0.0;  // objective + jump penalty along the chosen path
   int threads = 0;
+  int ranks = 1;  // processes that shared the sweep (PlannerInputs::group)
+  // On a process of a group other than the root: this process's share of the sweep went to the
+  // root, whose plan is the whole one; this one holds no plan.
+  bool partial = false;
   double seconds = 0.0;
   PlanProvenance provenance;
   // The path as planned: the inputs' points with every cutting point's feed direction assigned
@@ -215,6 +220,11 @@ struct PlannerInputs {
   ModesAtPosture modes;               // required when options.dynamics
   ResponseEvaluatorFactory response;  // required when options.dynamics
   ReachAtPosture reach;               // optional: no extrapolation check without it
+  // Processes sharing the run (MPI ranks); null = this process alone. plan_gamma: each process
+  // evaluates the dynamics of its chunks (node_chunks, round robin), the root gathers them and
+  // finishes the plan. search_placements: each process plans its placements (round robin), the
+  // root gathers the outcomes and the best plan. The results are those of a single process.
+  ProcessGroup* group = nullptr;
 };
 
 // Errors: invalid options or inputs (named). Infeasible jobs are plans with success = false.

@@ -74,6 +74,10 @@ struct PlacementSearch {
   std::vector<int> ranking;                // indices into outcomes, best first
   GammaPlan best_plan;  // the plan of ranking.front() (kept during the search, not re-run)
   int threads = 0;
+  int ranks = 1;  // processes that shared the search (PlannerInputs::group)
+  // On a process of a group other than the root: its outcomes went to the root, whose search is
+  // the whole one; this one holds no results.
+  bool partial = false;
   double seconds = 0.0;
 
   const PlacementOutcome* best() const {
@@ -85,7 +89,8 @@ struct PlacementSearch {
 // The ranking order of the header comment: true when `a` ranks before `b`.
 bool ranks_before(const PlacementOutcome& a, const PlacementOutcome& b);
 
-// Plans every placement with plan_gamma (inputs.robot's workpiece replaced per placement).
+// Plans every placement with plan_gamma (inputs.robot's workpiece replaced per placement); with
+// inputs.group, each process its share (PlannerInputs::group).
 // Errors: invalid options or inputs. A placement whose plan fails is an outcome, not an error.
 Expected<PlacementSearch> search_placements(const PlannerInputs& inputs,
                                             const PlacementSearchOptions& options,

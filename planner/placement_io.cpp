@@ -106,6 +106,7 @@ std::string placement_summary_json(const PlacementSearch& search,
   root["points"] = path.size();
   root["gamma_values"] = options.gamma.gamma_grid().size();
   root["threads"] = search.threads;
+  root["ranks"] = search.ranks;
   root["seconds"] = search.seconds;
   return json_text(root);
 }

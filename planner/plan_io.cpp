@@ -187,6 +187,7 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["points"] = plan.candidates.size();
   root["gamma_values"] = plan.gammas_rad.size();
   root["threads"] = plan.threads;
+  root["ranks"] = plan.ranks;
   root["seconds"] = plan.seconds;
   root["total_cost"] = json_number(plan.total_cost);
   root["robot"] = {{"name", plan.provenance.robot_name},

@@ -11,6 +11,9 @@ endforeach()
 target_link_libraries(redmill PRIVATE ${redmill_tool_libs} CLI11::CLI11 nlohmann_json::nlohmann_json
                       fmt::fmt)
 target_link_libraries(redmill PRIVATE redmill_cellsim)
+# The MPI layer (a static library; MPI linked only when REDMILL_MPI).
+add_subdirectory(ranks)
+target_link_libraries(redmill PRIVATE redmill_ranks)
 target_include_directories(redmill PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(redmill PRIVATE REDMILL_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
   REDMILL_INSTALLED_DATASETS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/redmill/datasets")

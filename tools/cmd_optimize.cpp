@@ -33,6 +33,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/optimize_plots.hpp"
 #include "tools/optimize_run.hpp"
+#include "tools/ranks/ranks.hpp"
 #include "tools/terminal.hpp"
 
 namespace redmill::cli {
@@ -80,15 +81,20 @@ void setup(CLI::App& root) {
   command->add_flag("--no-smooth", *no_smooth, "Per-point optimum (gamma.smooth = false)");
   command->add_flag("--no-plots", *no_plots, "Do not draw the plots (nor write their .dat/.gp)");
   command->callback([=] {
-    OptimizeRun run = job_file->empty() ? bundled_optimize_example(*map_file)
-                                        : read_optimize_job(*job_file, *map_file);
+    // Over MPI ranks every rank loads the job; a rank that cannot stops them all here.
+    OptimizeRun run = ranks::agreed([&] {
+      return job_file->empty() ? bundled_optimize_example(*map_file)
+                               : read_optimize_job(*job_file, *map_file);
+    });
     auto& job = run.job;
     run.sources.map = run.map ? &*run.map : nullptr;  // `run` no longer moves
     if (*threads >= 0) job.options.threads = *threads;
     if (*no_smooth) job.options.smooth = false;
-    const planner::PlannerInputs inputs = planner_inputs(run);
+    planner::PlannerInputs inputs = planner_inputs(run);
+    inputs.group = ranks::group();  // the sweep's chunks shared among the ranks
     const auto progress = terminal_progress_bar("optimize");
     const auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    if (ranks::rank() != 0) return;  // rank 0 holds the whole plan and writes it
     if (plan.extrapolated_nodes > 0) {
       std::fprintf(
           stderr,

@@ -22,6 +22,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/gnuplot_plot.hpp"
 #include "tools/optimize_run.hpp"
+#include "tools/ranks/ranks.hpp"
 #include "tools/terminal.hpp"
 
 namespace redmill::cli {
@@ -117,26 +118,31 @@ void setup(CLI::App& root) {
                     "Go on when the search is estimated to take more than an hour");
   command->callback([=] {
     planner::PlacementSearchOptions options;
-    options.dx_m = parse_axis("--x-mm", *x_mm, 1e-3);
-    options.dy_m = parse_axis("--y-mm", *y_mm, 1e-3);
-    options.rz_rad = parse_axis("--rz-deg", *rz_deg, kPi / 180.0);
-    unwrap(options.check());  // the grid, before the job's map is loaded
-    if (!*no_plots) check_plot_path("--out", "placements.png");
-    OptimizeRun run = read_optimize_job(*job_file, *map_file);
+    // Over MPI ranks every rank reads the grid and the job; a rank that cannot stops them all.
+    OptimizeRun run = ranks::agreed([&] {
+      options.dx_m = parse_axis("--x-mm", *x_mm, 1e-3);
+      options.dy_m = parse_axis("--y-mm", *y_mm, 1e-3);
+      options.rz_rad = parse_axis("--rz-deg", *rz_deg, kPi / 180.0);
+      unwrap(options.check());  // the grid, before the job's map is loaded
+      if (!*no_plots) check_plot_path("--out", "placements.png");
+      return read_optimize_job(*job_file, *map_file);
+    });
     auto& job = run.job;
     if (*threads >= 0) job.options.threads = *threads;
     if (*no_smooth) job.options.smooth = false;
     options.gamma = job.options;
-    const planner::PlannerInputs inputs = planner_inputs(run);
-    // After the first placement the whole search's time is known; a search of hours stops there.
+    planner::PlannerInputs inputs = planner_inputs(run);
+    inputs.group = ranks::group();  // the placements shared among the ranks
+    // After the first placement the whole search's time is known (over ranks: rank 0's share of
+    // the placements, each rank planning as many); a search of hours stops there, on every rank.
     const auto bar = terminal_progress_bar("placement");
     const auto start = std::chrono::steady_clock::now();
+    double first_s = 0.0;
     double estimate_s = 0.0;
     const ProgressCallback progress = [&](const Progress& p) {
       if (p.done == 1 && p.total > 1 && !*allow_large) {
-        const double first =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        estimate_s = first * static_cast<double>(p.total);
+        first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        estimate_s = first_s * static_cast<double>(p.total);
         if (estimate_s > kLargeRunSeconds) return false;
       }
       return !bar || bar(p);
@@ -145,13 +151,15 @@ void setup(CLI::App& root) {
     if (search.cancelled) {
       if (estimate_s > kLargeRunSeconds) {
         throw CommandError(fmt::format(
-            "{} placements would take about {:.0f} min (first placement: {:.1f} s); the limit is "
-            "{:.0f} min; use --allow-large to go on",
-            options.placement_count(), estimate_s / 60.0,
-            estimate_s / static_cast<double>(options.placement_count()), kLargeRunSeconds / 60.0));
+            "{} placements{} would take about {:.0f} min (first placement: {:.1f} s); the limit "
+            "is {:.0f} min; use --allow-large to go on",
+            options.placement_count(),
+            ranks::size() > 1 ? fmt::format(" over {} ranks", ranks::size()) : std::string(),
+            estimate_s / 60.0, first_s, kLargeRunSeconds / 60.0));
       }
       throw CommandError("placement: cancelled", 1);
     }
+    if (ranks::rank() != 0) return;  // rank 0 holds the whole search and writes it
     unwrap(
         write_folder_atomically(*out, [&](const std::filesystem::path& folder) -> Expected<void> {
           unwrap(planner::write_placement_outputs(folder, search, options, job.path, job.robot,
