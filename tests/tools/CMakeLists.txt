@@ -22,6 +22,13 @@ foreach(kind unit slow)
   target_link_libraries(${target} PRIVATE redmill_test_support GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   target_compile_definitions(${target} PRIVATE REDMILL_EXE="$<TARGET_FILE:redmill>")
+  # The MPI tests (mpi_cli_*_test.cpp): whether redmill is built with MPI, and its launcher.
+  if(REDMILL_MPI)
+    target_compile_definitions(${target} PRIVATE REDMILL_MPI_BUILT=1
+                               REDMILL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  else()
+    target_compile_definitions(${target} PRIVATE REDMILL_MPI_BUILT=0 REDMILL_MPIEXEC="")
+  endif()
   add_dependencies(${target} redmill)
   gtest_discover_tests(${target} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -29,11 +29,13 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-// `redmill args...` in `dir`; `extra_env` ("NAME=value") replaces those variables.
-inline CliRun run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
+// `program args...` (program: a path) in `dir`; `extra_env` ("NAME=value") replaces those
+// variables.
+inline CliRun run_program(const std::filesystem::path& dir, const std::string& program,
+                          const std::vector<std::string>& args,
                           const std::vector<std::string>& extra_env = {}) {
   const auto out_path = dir / ".cli_stdout", err_path = dir / ".cli_stderr";
-  std::vector<std::string> argv_s{REDMILL_EXE};
+  std::vector<std::string> argv_s{program};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
@@ -73,6 +75,12 @@ inline CliRun run_redmill(const std::filesystem::path& dir, const std::vector<st
   std::filesystem::remove(out_path);
   std::filesystem::remove(err_path);
   return r;
+}
+
+// `redmill args...` in `dir`; `extra_env` ("NAME=value") replaces those variables.
+inline CliRun run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
+                          const std::vector<std::string>& extra_env = {}) {
+  return run_program(dir, REDMILL_EXE, args, extra_env);
 }
 
 inline std::string describe(const CliRun& r) {
