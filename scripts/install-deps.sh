@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox
   python3-h5py python3-numpy
   strace
+  libopenmpi-dev openmpi-bin
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 missing=()

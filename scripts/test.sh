@@ -20,8 +20,11 @@ step "Release tests"
 (cd build && ctest -j "$jobs" --output-on-failure --timeout 900)
 
 step "AddressSanitizer + UndefinedBehaviorSanitizer build"
+# Without MPI (docs/mpi.md): OpenMPI's own start-up allocations are LeakSanitizer noise, the runs
+# over ranks are slow tests (not built here), the planner's sharing is tested without MPI
+# (tests/planner/process_group_test.cpp), and this tree runs the no-MPI build's refusal test.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREDMILL_WERROR=ON \
-  -DREDMILL_SANITIZE=ON -DREDMILL_BUILD_BENCHMARKS=OFF -DREDMILL_BUILD_SLOW_TESTS=OFF \
+  -DREDMILL_SANITIZE=ON -DREDMILL_BUILD_BENCHMARKS=OFF -DREDMILL_BUILD_SLOW_TESTS=OFF -DREDMILL_MPI=OFF \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 cmake --build build-asan -j "$jobs"
 
