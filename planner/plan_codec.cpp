@@ -6,9 +6,9 @@ namespace {
 // A new field of one of these types must be added to put() and get() below (else a run over
 // several processes would lose it): the sizes are those of today's fields on x86-64 libstdc++.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(GammaCandidate) == 464, "GammaCandidate changed: update plan_codec.cpp");
+static_assert(sizeof(GammaCandidate) == 544, "GammaCandidate changed: update plan_codec.cpp");
 static_assert(sizeof(PointPlan) == 56, "PointPlan changed: update plan_codec.cpp");
-static_assert(sizeof(GammaPlan) == 304, "GammaPlan changed: update plan_codec.cpp");
+static_assert(sizeof(GammaPlan) == 312, "GammaPlan changed: update plan_codec.cpp");
 static_assert(sizeof(ClPoint) == 96, "ClPoint changed: update plan_codec.cpp");
 static_assert(sizeof(PlacementOutcome) == 304, "PlacementOutcome changed: update plan_codec.cpp");
 #endif
@@ -103,6 +103,14 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.map_nearest_sample_distance_rad);
   out.put(c.map_relative_sd);
   out.put(c.extrapolated);
+  out.put(c.spectral_radius_mean);
+  out.put(c.stability_probability);
+  out.put(c.objective_mean);
+  out.put(c.objective_sd);
+  out.put(c.stability_draws_evaluated);
+  out.put(c.objective_draws);
+  out.put(static_cast<std::uint64_t>(c.draw_stable.size()));
+  for (const bool stable : c.draw_stable) out.put(stable);
 }
 
 void get(ByteReader& in, GammaCandidate& c) {
@@ -124,6 +132,20 @@ void get(ByteReader& in, GammaCandidate& c) {
   in.get(c.map_nearest_sample_distance_rad);
   in.get(c.map_relative_sd);
   in.get(c.extrapolated);
+  in.get(c.spectral_radius_mean);
+  in.get(c.stability_probability);
+  in.get(c.objective_mean);
+  in.get(c.objective_sd);
+  in.get(c.stability_draws_evaluated);
+  in.get(c.objective_draws);
+  std::uint64_t draws = 0;
+  in.get(draws);
+  c.draw_stable.clear();
+  for (std::uint64_t d = 0; d < draws && in.ok(); ++d) {
+    bool stable = false;
+    in.get(stable);
+    c.draw_stable.push_back(stable);
+  }
 }
 
 void put(ByteWriter& out, const GammaPlan& plan) {
@@ -146,6 +168,8 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   put_list(out, plan.path);
   put_list(out, plan.notes);
   out.put(plan.extrapolated_nodes);
+  out.put(plan.uncertainty);
+  out.put(plan.low_probability_nodes);
 }
 
 void get(ByteReader& in, GammaPlan& plan) {
@@ -170,6 +194,8 @@ void get(ByteReader& in, GammaPlan& plan) {
   get_list(in, plan.path);
   get_list(in, plan.notes);
   in.get(plan.extrapolated_nodes);
+  in.get(plan.uncertainty);
+  in.get(plan.low_probability_nodes);
 }
 
 void put(ByteWriter& out, const PlacementOutcome& o) {

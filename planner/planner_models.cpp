@@ -2,12 +2,20 @@
 
 #include <memory>
 
+#include "idw/posterior_draws.hpp"
+
 namespace redmill::planner {
 
 ModesAtPosture modes_from_map(const idw::PostureMap& map) {
   return [&map](const robot::JointVector& q) -> Expected<stability::ToolTipModes> {
     const idw::MapPrediction prediction = map.predict(q);
     stability::ToolTipModes modes;
+    if (!prediction.shapes.empty()) {  // oriented map: base-frame shapes
+      for (std::size_t r = 0; r < prediction.shapes.size(); ++r) {
+        modes.oriented.push_back({prediction.modes[0][r].mode, prediction.shapes[r]});
+      }
+      return modes;
+    }
     for (const auto& mode : prediction.modes[0]) modes.x.push_back(mode.mode);
     for (const auto& mode : prediction.modes[1]) modes.y.push_back(mode.mode);
     if (modes.x.empty() && modes.y.empty()) {
@@ -27,6 +35,22 @@ ReachAtPosture reach_from_map(const idw::PostureMap& map) {
       reach.relative_sd = prediction.max_relative_std;
     }
     return reach;
+  };
+}
+
+ModeDrawsAtPosture mode_draws_from_map(const idw::PostureMap& map, int draws) {
+  auto sampler = idw::PosteriorSampler::make(map, draws);
+  if (!sampler) return {};
+  auto shared = std::make_shared<const idw::PosteriorSampler>(std::move(*sampler));
+  return [shared](const robot::JointVector& q) -> Expected<std::vector<stability::ToolTipModes>> {
+    std::vector<stability::ToolTipModes> out;
+    for (auto& draw : shared->draw(q)) {
+      stability::ToolTipModes modes;
+      modes.x = std::move(draw[0]);
+      modes.y = std::move(draw[1]);
+      out.push_back(std::move(modes));
+    }
+    return out;
   };
 }
 

@@ -93,8 +93,14 @@ void setup(CLI::App& root) {
     planner::PlannerInputs inputs = planner_inputs(run);
     inputs.group = ranks::group();  // the sweep's chunks shared among the ranks
     const auto progress = terminal_progress_bar("optimize");
-    const auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
     if (ranks::rank() != 0) return;  // rank 0 holds the whole plan and writes it
+    if (run.map && job.options.dynamics && job.options.uncertainty_draws > 0 && !plan.uncertainty) {
+      plan.notes.push_back(
+          "the map gives no predictive variance (IDW): stability and objective are the point "
+          "values, no stability_probability (gamma.min_stability_probability and "
+          "gamma.objective_quantile do not apply)");
+    }
     if (plan.extrapolated_nodes > 0) {
       std::fprintf(
           stderr,
