@@ -33,6 +33,7 @@
 #include "tools/command_registry.hpp"
 #include "tools/optimize_plots.hpp"
 #include "tools/optimize_run.hpp"
+#include "tools/ranks/ranks.hpp"
 #include "tools/terminal.hpp"
 #include "tools/work_limit.hpp"
 
@@ -83,17 +84,22 @@ void setup(CLI::App& root) {
   command->add_flag("--no-plots", *no_plots, "Do not draw the plots (nor write their .dat/.gp)");
   add_allow_large_flag(command, *allow_large);
   command->callback([=] {
-    OptimizeRun run = job_file->empty() ? bundled_optimize_example(*map_file)
-                                        : read_optimize_job(*job_file, *map_file);
+    // Over MPI ranks every rank loads the job; a rank that cannot stops them all here.
+    OptimizeRun run = ranks::agreed([&] {
+      return job_file->empty() ? bundled_optimize_example(*map_file)
+                               : read_optimize_job(*job_file, *map_file);
+    });
     auto& job = run.job;
     check_run_sdm_work(run, static_cast<double>(job.path.size() * job.options.gamma_grid().size()),
                        !*no_plots, *allow_large);
     run.sources.map = run.map ? &*run.map : nullptr;  // `run` no longer moves
     if (*threads >= 0) job.options.threads = *threads;
     if (*no_smooth) job.options.smooth = false;
-    const planner::PlannerInputs inputs = planner_inputs(run);
+    planner::PlannerInputs inputs = planner_inputs(run);
+    inputs.group = ranks::group();  // the sweep's chunks shared among the ranks
     const auto progress = terminal_progress_bar("optimize");
     auto plan = unwrap(planner::plan_gamma(inputs, job.options, progress));
+    if (ranks::rank() != 0) return;  // rank 0 holds the whole plan and writes it
     if (run.map && job.options.dynamics && job.options.uncertainty_draws > 0 && !plan.uncertainty) {
       plan.notes.push_back(
           "the map gives no predictive variance (IDW): stability and objective are the point "
