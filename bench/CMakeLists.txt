@@ -11,3 +11,8 @@ if(TARGET redmill_planner_bench)
 endif()
 add_executable(redmill_dri_bench stability_bench_dri.cpp)  # issue 7: dynamic response (stability)
 target_link_libraries(redmill_dri_bench PRIVATE redmill::stability benchmark::benchmark)
+if(TARGET redmill_planner_bench)  # issue 19: a 1e5-point path with the path shortcuts
+  add_executable(redmill_planner_path_bench planner_path_bench.cpp)
+  target_link_libraries(redmill_planner_path_bench PRIVATE redmill::planner redmill_cellsim)
+  target_include_directories(redmill_planner_path_bench PRIVATE ${PROJECT_SOURCE_DIR})
+endif()

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "modal/constants.hpp"
 #include "planner/cutting_frame.hpp"
 #include "planner/internal/layered_path.hpp"
+#include "planner/internal/path_shortcuts.hpp"
 #include "robot/branch_selection.hpp"
 #include "robot/cl_path.hpp"
 #include "robot/gamma_grid.hpp"
@@ -152,11 +154,12 @@ class NoteSet {
   std::set<std::pair<int, std::string>> notes_;
 };
 
-// Dynamics of one kinematically feasible node.
+// Dynamics of one kinematically feasible node. model_only: the modes, the map's reach and the
+// projection only (the adaptive sweep interpolates the rest).
 void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const ClPoint& point,
                        const GammaSearchOptions& options, stability::SdmWorkspace& workspace,
                        const ResponseEvaluator& response, NoteSet& notes,
-                       GammaCandidate& candidate) {
+                       GammaCandidate& candidate, SweepStats& stats, bool model_only = false) {
   auto modes = inputs.modes(candidate.q);  // base frame
   if (!modes) {
     candidate.reason = Constraint::kModel;
@@ -195,6 +198,7 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.detail = "no mode has a component in the cutting plane";
     return;
   }
+  if (model_only) return;
   stability::MillingJob job = cut.job;
   job.modes = std::move(projected->modes);
   auto sdm = stability::sdm_stability(job, options.sdm, workspace);
@@ -202,6 +206,14 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.reason = Constraint::kModel;
     candidate.detail = sdm.error().message;
     return;
+  }
+  ++stats.nodes_evaluated;
+  if (sdm->reused) {
+    ++stats.sdm_reused;
+  } else {
+    ++stats.sdm_solves;
+    stats.sdm_warm_started += sdm->warm_started ? 1 : 0;
+    stats.krylov_vectors += sdm->krylov_dimension;
   }
   candidate.spectral_radius = sdm->spectral_radius;
   candidate.stable = sdm->spectral_radius < 1.0;
@@ -222,6 +234,90 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.reason = Constraint::kResponse;
     candidate.detail = "objective is not finite";
   }
+}
+
+// What a worker keeps from chunk to chunk: one SDM workspace per gamma (restarted at every
+// chunk's first point, so nothing is borrowed across chunks) and its response evaluator.
+struct ChunkWorker {
+  std::vector<stability::SdmWorkspace> sdm;  // per gamma index
+  ResponseEvaluator response;
+};
+
+// Evaluates the dynamics of the chunk's points in path order (every point, or with
+// options.adaptive_stride > 1 a subset refined by bisection and the rest interpolated).
+// on_nodes(count) reports progress and returns false to stop. Returns false when stopped.
+bool evaluate_chunk(const PlannerInputs& inputs, const std::vector<PointCut>& cuts,
+                    const GammaSearchOptions& options, const PointRange& chunk, GammaPlan& plan,
+                    ChunkWorker& worker, NoteSet& notes, SweepStats& stats,
+                    const std::function<bool(std::size_t)>& on_nodes) {
+  for (auto& workspace : worker.sdm) workspace.restart();
+  const auto cutting = [&](int p) { return plan.path[static_cast<std::size_t>(p)].cutting(); };
+  const auto evaluate_point = [&](int p) {
+    const auto point = static_cast<std::size_t>(p);
+    std::size_t count = 0;
+    auto& row = plan.candidates[point];
+    for (std::size_t g = 0; g < row.size(); ++g) {
+      if (!row[g].has_q) continue;
+      evaluate_dynamics(inputs, cuts[point], plan.path[point], options, worker.sdm[g],
+                        worker.response, notes, row[g], stats);
+      ++count;
+    }
+    return on_nodes(count);
+  };
+  const int stride = options.adaptive_stride;
+  if (stride <= 1) {
+    for (int p = chunk.begin; p < chunk.end; ++p) {
+      if (cutting(p) && !evaluate_point(p)) return false;
+    }
+    return true;
+  }
+  // Adaptive: anchors every stride points and at the last point; a non-cutting point is an
+  // anchor too (it has no dynamics to interpolate across).
+  std::vector<int> anchors;
+  for (int p = chunk.begin; p < chunk.end; ++p) {
+    if ((p - chunk.begin) % stride == 0 || p + 1 == chunk.end || !cutting(p)) anchors.push_back(p);
+  }
+  // Interior points of [a, b]: interpolated where the rows agree, else bisected.
+  const std::function<bool(int, int)> refine = [&](int a, int b) -> bool {
+    if (b - a <= 1) return true;
+    if (!cutting(a) || !cutting(b) || !rows_agree(plan.candidates[a], plan.candidates[b], options)) {
+      const int mid = a + (b - a) / 2;
+      if (!evaluate_point(mid)) return false;
+      return refine(a, mid) && refine(mid, b);
+    }
+    for (int p = a + 1; p < b; ++p) {
+      const auto point = static_cast<std::size_t>(p);
+      const double t = static_cast<double>(p - a) / static_cast<double>(b - a);
+      auto& row = plan.candidates[point];
+      std::size_t count = 0;
+      for (std::size_t g = 0; g < row.size(); ++g) {
+        if (!row[g].has_q) continue;
+        ++count;
+        evaluate_dynamics(inputs, cuts[point], plan.path[point], options, worker.sdm[g],
+                          worker.response, notes, row[g], stats, true);
+        if (!row[g].feasible()) continue;
+        const auto& from = plan.candidates[a][g];
+        const auto& to = plan.candidates[b][g];
+        if (has_dynamics(from) && has_dynamics(to)) {
+          interpolate_dynamics(from, to, t, options.objective, row[g]);
+          ++stats.nodes_interpolated;
+        } else {
+          // The ends have no dynamics at this gamma (removed before the SDM) but this node
+          // has: computed.
+          evaluate_dynamics(inputs, cuts[point], plan.path[point], options, worker.sdm[g],
+                            worker.response, notes, row[g], stats);
+        }
+      }
+      if (!on_nodes(count)) return false;
+    }
+    return true;
+  };
+  // Interval by interval, so that a warm start or a reuse comes from a nearby point.
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    if (cutting(anchors[i]) && !evaluate_point(anchors[i])) return false;
+    if (i > 0 && !refine(anchors[i - 1], anchors[i])) return false;
+  }
+  return true;
 }
 
 bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& options, GammaPlan& plan,
@@ -254,28 +350,37 @@ bool sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOptions& optio
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
   std::mutex progress_mutex;
+  std::mutex stats_mutex;
   auto worker = [&](int thread) {
-    stability::SdmWorkspace workspace;
-    const ResponseEvaluator response = inputs.response();
+    ChunkWorker chunk_worker;
+    chunk_worker.sdm.resize(plan.gammas_rad.size());
+    chunk_worker.response = inputs.response();
+    SweepStats stats;
+    const auto on_nodes = [&](std::size_t count) {
+      if (count == 0) return !stop.load();
+      const std::size_t finished = done.fetch_add(count) + count;
+      if (thread == 0 || finished == node_count) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!report(progress, {"gamma sweep", finished, node_count})) stop.store(true);
+      }
+      return !stop.load();
+    };
     for (;;) {
-      if (stop.load()) return;
+      if (stop.load()) break;
       const std::size_t c = next.fetch_add(1);
-      if (c >= chunks.size()) return;
-      for (int p = chunks[c].begin; p < chunks[c].end && !stop.load(); ++p) {
-        const auto point = static_cast<std::size_t>(p);
-        if (!plan.path[point].cutting()) continue;
-        for (auto& candidate : plan.candidates[point]) {
-          if (!candidate.has_q) continue;
-          evaluate_dynamics(inputs, cuts[point], plan.path[point], options, workspace, response,
-                            notes, candidate);
-          const std::size_t finished = done.fetch_add(1) + 1;
-          if (thread == 0 || finished == node_count) {
-            std::lock_guard<std::mutex> lock(progress_mutex);
-            if (!report(progress, {"gamma sweep", finished, node_count})) stop.store(true);
-          }
-        }
+      if (c >= chunks.size()) break;
+      if (!evaluate_chunk(inputs, cuts, options, chunks[c], plan, chunk_worker, notes, stats,
+                          on_nodes)) {
+        break;
       }
     }
+    std::lock_guard<std::mutex> lock(stats_mutex);
+    plan.sweep.nodes_evaluated += stats.nodes_evaluated;
+    plan.sweep.nodes_interpolated += stats.nodes_interpolated;
+    plan.sweep.sdm_solves += stats.sdm_solves;
+    plan.sweep.sdm_reused += stats.sdm_reused;
+    plan.sweep.sdm_warm_started += stats.sdm_warm_started;
+    plan.sweep.krylov_vectors += stats.krylov_vectors;
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
@@ -410,6 +515,15 @@ Expected<void> GammaSearchOptions::check() const {
   }
   if (threads < 0) return bad("gamma.threads", threads, "must be >= 0 (0 = all cores)");
   if (chunk_points < 1) return bad("gamma.chunk_points", chunk_points, "must be >= 1");
+  if (adaptive_stride < 1 || adaptive_stride > 1024) {
+    return bad("gamma.adaptive_stride", adaptive_stride, "must lie in [1, 1024] (1 = off)");
+  }
+  if (!(adaptive_rho_tolerance > 0.0 && adaptive_rho_tolerance < 1.0)) {
+    return bad("gamma.adaptive_rho_tolerance", adaptive_rho_tolerance, "must lie in (0, 1)");
+  }
+  if (!(adaptive_dri_tolerance > 0.0 && adaptive_dri_tolerance < 1.0)) {
+    return bad("gamma.adaptive_dri_tolerance", adaptive_dri_tolerance, "must lie in (0, 1)");
+  }
   if (!(max_map_relative_sd > 0.0) || !std::isfinite(max_map_relative_sd)) {
     return bad("gamma.max_map_relative_sd", max_map_relative_sd, "must be finite and > 0");
   }

@@ -115,6 +115,21 @@ struct GammaSearchOptions {
   // Points per unit of work of the dynamics sweep (node_chunks); the results do not depend on
   // the thread count for a given value.
   int chunk_points = 16;
+  // Shortcuts along the path (docs/design.md, "Cheaper nodes along a path"). Each one borrows
+  // only from the same chunk and starts fresh at its first point, so the results do not depend
+  // on the threads or on how the chunks are distributed. Warm-started eigen-solves and
+  // step-matrix reuse are sdm.warm_start and sdm.reuse_tolerance (stability/sdm.hpp): each gamma
+  // keeps its own SDM workspace through the chunk.
+  // Adaptive evaluation: the SDM and the response are computed at every adaptive_stride-th
+  // point of a chunk and at its last point; the points between are interpolated (linearly in
+  // the point index) when the two bracketing rows agree (planner/internal/path_shortcuts.hpp:
+  // the same per-point best gamma, the same reason at every gamma, spectral radii within
+  // adaptive_rho_tolerance of each other and farther than that from 1, objective and dri within
+  // adaptive_dri_tolerance relative), else the interval is bisected at an evaluated point.
+  // 1 = every point evaluated (off).
+  int adaptive_stride = 1;
+  double adaptive_rho_tolerance = 0.01;  // absolute, on the spectral radius; in (0, 1)
+  double adaptive_dri_tolerance = 0.02;  // relative, on the objective and the dri; in (0, 1)
   // Nodes beyond the map's reach: removed (kRefuse, reason kExtrapolated) or kept and flagged.
   Extrapolation extrapolation = Extrapolation::kRefuse;
   // A GP prediction whose largest relative sd exceeds this is an extrapolation too (> 0).
@@ -159,6 +174,9 @@ struct GammaCandidate {
   double map_nearest_sample_distance_rad = std::numeric_limits<double>::quiet_NaN();
   double map_relative_sd = std::numeric_limits<double>::quiet_NaN();
   bool extrapolated = false;  // far from every sample or relative sd above the limit
+  // Its spectral radius and response were interpolated between evaluated points of its chunk
+  // (GammaSearchOptions::adaptive_stride).
+  bool interpolated = false;
 
   bool feasible() const { return reason == Constraint::kOk; }
 };
@@ -181,6 +199,16 @@ struct PlanProvenance {
   double feed_m_per_s = 0.0;      // the job's feed: teeth x feed per tooth x rpm / 60 (0 = none)
 };
 
+// What the dynamics sweep computed (sums over the chunks; they do not depend on the threads).
+struct SweepStats {
+  long long nodes_evaluated = 0;     // SDM (and response when stable) computed or reused
+  long long nodes_interpolated = 0;  // GammaCandidate::interpolated
+  long long sdm_solves = 0;          // eigen-solves run (not reused)
+  long long sdm_reused = 0;          // step matrices and result reused (sdm.reuse_tolerance)
+  long long sdm_warm_started = 0;    // solves started from the neighbour's eigenvector
+  long long krylov_vectors = 0;      // Arnoldi vectors over the solves run
+};
+
 struct GammaPlan {
   bool success = false;
   bool cancelled = false;
@@ -200,6 +228,7 @@ struct GammaPlan {
   // single point.
   std::vector<std::string> notes;
   int extrapolated_nodes = 0;  // nodes with GammaCandidate::extrapolated (refused or flagged)
+  SweepStats sweep;
 
   std::string brief_report() const;
 };

@@ -38,6 +38,14 @@ struct SdmWorkspace::Impl {
   // Matrix exponential scratch (augmented size 2n + 2d).
   MatrixXd aug, expo, term, tmp;
 
+  // Reuse (SdmOptions::reuse_tolerance): the maps and the result of the last call, valid while
+  // have_maps; the model they were built from is cached_job.
+  bool have_maps = false;
+  double maps_depth_m = 0.0;
+  SdmResult last_result;
+  // Warm start (SdmOptions::warm_start): the last dominant eigenvector (real form), unit length.
+  VectorXd warm;
+
   // Arnoldi.
   MatrixXd basis, hess;
   VectorXd w, cur, next, pos;
@@ -51,6 +59,12 @@ SdmWorkspace::SdmWorkspace() : impl_(std::make_unique<Impl>()) {}
 SdmWorkspace::~SdmWorkspace() = default;
 SdmWorkspace::SdmWorkspace(SdmWorkspace&&) noexcept = default;
 SdmWorkspace& SdmWorkspace::operator=(SdmWorkspace&&) noexcept = default;
+
+void SdmWorkspace::restart() {
+  impl_->have_maps = false;
+  impl_->have_grid = false;
+  impl_->warm.resize(0);
+}
 
 std::string SdmResult::method() const {
   std::string m = order == SdmOrder::kFirst ? "sdm-first-order" : "sdm-zeroth-order";
@@ -80,34 +94,58 @@ Expected<void> check(const SdmOptions& o) {
     return fail("sdm.krylov_tolerance = " + std::to_string(o.krylov_tolerance) +
                 ": must lie in (0, 1)");
   }
+  if (o.warm_krylov_dimension < 2) {
+    return fail("sdm.warm_krylov_dimension = " + std::to_string(o.warm_krylov_dimension) +
+                ": must be >= 2");
+  }
+  if (!(o.reuse_tolerance >= 0.0 && o.reuse_tolerance < 1.0)) {
+    return fail("sdm.reuse_tolerance = " + std::to_string(o.reuse_tolerance) +
+                ": must lie in [0, 1)");
+  }
   return {};
 }
 
 namespace {
 
-bool same_oriented(const std::vector<ShapedMode>& p, const std::vector<ShapedMode>& q) {
+// |a - b| <= tolerance |b| (tolerance 0: equal).
+bool close(double a, double b, double tolerance) {
+  return a == b || std::abs(a - b) <= tolerance * std::abs(b);
+}
+
+bool close_mode(const Mode& a, const Mode& b, double tolerance) {
+  return close(a.natural_frequency_hz, b.natural_frequency_hz, tolerance) &&
+         close(a.damping_ratio, b.damping_ratio, tolerance) &&
+         close(a.modal_mass_kg, b.modal_mass_kg, tolerance);
+}
+
+bool close_modes(const std::vector<Mode>& p, const std::vector<Mode>& q, double tolerance) {
   if (p.size() != q.size()) return false;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i].mode.natural_frequency_hz != q[i].mode.natural_frequency_hz ||
-        p[i].mode.damping_ratio != q[i].mode.damping_ratio ||
-        p[i].mode.modal_mass_kg != q[i].mode.modal_mass_kg || p[i].shape != q[i].shape) {
-      return false;
-    }
+    if (!close_mode(p[i], q[i], tolerance)) return false;
   }
   return true;
 }
 
-bool same_model(const MillingJob& a, const MillingJob& b) {
-  auto same_modes = [](const std::vector<Mode>& p, const std::vector<Mode>& q) {
-    if (p.size() != q.size()) return false;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p[i].natural_frequency_hz != q[i].natural_frequency_hz ||
-          p[i].damping_ratio != q[i].damping_ratio || p[i].modal_mass_kg != q[i].modal_mass_kg) {
-        return false;
-      }
+// Shapes: absolute on the components of the unit shapes (the model scales them so).
+bool close_oriented(const std::vector<ShapedMode>& p, const std::vector<ShapedMode>& q,
+                    double tolerance) {
+  if (p.size() != q.size()) return false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!close_mode(p[i].mode, q[i].mode, tolerance)) return false;
+    if (tolerance == 0.0) {
+      if (p[i].shape != q[i].shape) return false;
+      continue;
     }
-    return true;
-  };
+    const double np = p[i].shape.norm();
+    const double nq = q[i].shape.norm();
+    if (!(np > 0.0 && nq > 0.0)) return false;
+    if ((p[i].shape / np - q[i].shape / nq).cwiseAbs().maxCoeff() > tolerance) return false;
+  }
+  return true;
+}
+
+// The same model within `tolerance` on the modes (0: identical); everything else identical.
+bool same_model(const MillingJob& a, const MillingJob& b, double tolerance = 0.0) {
   const bool helix = a.tool.helix_rad != 0.0;
   return a.tool.teeth == b.tool.teeth && a.tool.diameter_m == b.tool.diameter_m &&
          a.tool.helix_rad == b.tool.helix_rad &&
@@ -116,8 +154,9 @@ bool same_model(const MillingJob& a, const MillingJob& b) {
          a.cut.milling == b.cut.milling && a.cut.radial_immersion == b.cut.radial_immersion &&
          a.cut.spindle_rpm == b.cut.spindle_rpm && a.axial_slices == b.axial_slices &&
          (!helix || a.cut.axial_depth_m == b.cut.axial_depth_m) &&
-         same_modes(a.modes.x, b.modes.x) && same_modes(a.modes.y, b.modes.y) &&
-         same_oriented(a.modes.oriented, b.modes.oriented);
+         close_modes(a.modes.x, b.modes.x, tolerance) &&
+         close_modes(a.modes.y, b.modes.y, tolerance) &&
+         close_oriented(a.modes.oriented, b.modes.oriented, tolerance);
 }
 
 // exp(a) into `out` by scaling and squaring with a degree-12 Taylor polynomial (the scaled
@@ -250,10 +289,15 @@ void apply_map(SdmWorkspace::Impl& w, const double* z_in, double* z_out) {
 
 // Dominant eigenvalue of the map by Arnoldi, growing the Krylov space until the dominant Ritz
 // pair has a small residual (or the space is the whole state space, where it is exact).
-std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& options, int& used) {
+// With options.warm_start, starts from w.warm (the previous call's dominant eigenvector, when of
+// this dimension) with fewer vectors, and leaves the new dominant eigenvector there.
+std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& options, int& used,
+                                      bool& warm_started) {
   const int dim = 2 * w.n + w.d * w.grid.steps();
   const int k_max = dim;
-  int k_target = std::min(options.krylov_dimension, k_max);
+  warm_started = options.warm_start && w.warm.size() == dim;
+  int k_target = std::min(warm_started ? options.warm_krylov_dimension : options.krylov_dimension,
+                          k_max);
   if (w.basis.rows() != dim || w.basis.cols() < k_target + 1) {
     w.basis.resize(dim, std::max<int>(k_target + 1, int(w.basis.cols())));
   }
@@ -262,10 +306,26 @@ std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& o
   w.cur.resize(2 * w.n);
   w.next.resize(2 * w.n);
   w.pos.resize(w.d);
-  // Deterministic, generic start vector.
-  for (int i = 0; i < dim; ++i)
-    w.basis(i, 0) = std::sin(1.0 + 0.7548776662 * (i + 1) * (i % 7 + 1));
-  w.basis.col(0).normalize();
+  if (warm_started) {
+    w.basis.col(0) = w.warm;
+  } else {
+    // Deterministic, generic start vector.
+    for (int i = 0; i < dim; ++i)
+      w.basis(i, 0) = std::sin(1.0 + 0.7548776662 * (i + 1) * (i % 7 + 1));
+    w.basis.col(0).normalize();
+  }
+  // The dominant Ritz vector in real form, Re(x) + Im(x) (a complex pair's invariant plane is
+  // spanned from it in one step), for the next warm start.
+  const auto keep_warm = [&](int k, const Eigen::VectorXcd& y) {
+    if (!options.warm_start) return;
+    w.warm.noalias() = w.basis.leftCols(k) * (y.real() + y.imag());
+    const double norm = w.warm.norm();
+    if (norm > 0.0 && std::isfinite(norm)) {
+      w.warm /= norm;
+    } else {
+      w.warm.resize(0);
+    }
+  };
   int k = 0;  // vectors completed
   std::complex<double> best{0.0, 0.0};
   while (true) {
@@ -294,12 +354,13 @@ std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& o
       if (beta <= 1e-14 * std::max(scale, 1e-300)) {
         // Invariant subspace: the Ritz values are exact eigenvalues.
         ++k;
-        w.small_eigen.compute(w.hess.topLeftCorner(k, k), false);
+        w.small_eigen.compute(w.hess.topLeftCorner(k, k), options.warm_start);
         const auto& ev = w.small_eigen.eigenvalues();
         int arg = 0;
         ev.cwiseAbs().maxCoeff(&arg);
         used = k;
         best = ev(arg);
+        if (options.warm_start) keep_warm(k, w.small_eigen.eigenvectors().col(arg));
         return best.imag() < 0 ? std::conj(best) : best;
       }
       w.basis.col(k + 1) = w.w / beta;
@@ -313,6 +374,7 @@ std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& o
     const double residual = w.hess(k, k - 1) * std::abs(y(k - 1)) / y.norm();
     if (residual <= options.krylov_tolerance * std::max(std::abs(best), 1e-300) || k >= k_max) {
       used = k;
+      keep_warm(k, y);
       return best.imag() < 0 ? std::conj(best) : best;
     }
     // Grow the Krylov space.
@@ -376,10 +438,22 @@ std::complex<double> dense_dominant(SdmWorkspace::Impl& w) {
 SdmResult sdm_stability_unchecked(const MillingJob& job, const SdmOptions& options,
                                   SdmWorkspace& workspace) {
   auto& w = workspace.impl();
-  const bool reuse = w.have_grid && w.cached_options.steps == options.steps &&
-                     w.cached_options.steps_per_mode_period == options.steps_per_mode_period &&
-                     w.cached_options.min_cutting_steps == options.min_cutting_steps &&
-                     same_model(job, w.cached_job);
+  const bool same_grid_options =
+      w.cached_options.steps == options.steps &&
+      w.cached_options.steps_per_mode_period == options.steps_per_mode_period &&
+      w.cached_options.min_cutting_steps == options.min_cutting_steps;
+  if (options.reuse_tolerance > 0.0 && w.have_maps && same_grid_options &&
+      w.cached_options.order == options.order &&
+      w.cached_options.eigen_solver == options.eigen_solver &&
+      w.maps_depth_m == job.cut.axial_depth_m &&
+      same_model(job, w.cached_job, options.reuse_tolerance)) {
+    // The same step matrices give the same Floquet map, hence the same multipliers.
+    SdmResult result = w.last_result;
+    result.reused = true;
+    result.warm_started = false;
+    return result;
+  }
+  const bool reuse = w.have_grid && same_grid_options && same_model(job, w.cached_job);
   if (!reuse) {
     set_model(w, job);
     build_step_grid(job, options, w.grid);
@@ -388,6 +462,8 @@ SdmResult sdm_stability_unchecked(const MillingJob& job, const SdmOptions& optio
     w.have_grid = true;
   }
   build_step_maps(w, job.cut.axial_depth_m, options.order);
+  w.cached_options.order = options.order;
+  w.cached_options.eigen_solver = options.eigen_solver;
   SdmResult result;
   result.order = options.order;
   result.eigen_solver = options.eigen_solver;
@@ -397,10 +473,14 @@ SdmResult sdm_stability_unchecked(const MillingJob& job, const SdmOptions& optio
   if (options.eigen_solver == SdmEigenSolver::kDense) {
     result.critical_multiplier = dense_dominant(w);
   } else {
-    result.critical_multiplier = arnoldi_dominant(w, options, result.krylov_dimension);
+    result.critical_multiplier =
+        arnoldi_dominant(w, options, result.krylov_dimension, result.warm_started);
   }
   result.spectral_radius = std::abs(result.critical_multiplier);
   result.stable = result.spectral_radius < 1.0;
+  w.have_maps = true;
+  w.maps_depth_m = job.cut.axial_depth_m;
+  w.last_result = result;
   return result;
 }
 

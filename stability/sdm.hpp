@@ -60,6 +60,19 @@ struct SdmOptions {
   int krylov_dimension = 24;
   // Relative residual at which the dominant Ritz value counts as converged.
   double krylov_tolerance = 1e-9;
+  // Path sweeps (one workspace per gamma along consecutive points). Warm start: the Arnoldi
+  // iteration starts from the dominant eigenvector of the previous Krylov call on the same
+  // workspace (when the map dimension matches) with warm_krylov_dimension vectors, grown as
+  // usual until the same residual test passes; the converged value is the same to
+  // krylov_tolerance.
+  bool warm_start = false;
+  int warm_krylov_dimension = 8;
+  // Step-matrix reuse: when the cut, the options and the depth are the same and every mode
+  // differs from the model the workspace's step matrices were built with by at most this
+  // (relative on frequency, damping ratio and modal mass; absolute on each in-plane shape
+  // component of a unit shape), the matrices, hence the Floquet map and its spectral radius, are
+  // reused (SdmResult::reused). 0 = rebuilt for any change (no reuse).
+  double reuse_tolerance = 0.0;
 };
 
 // Checks the options; the error names the key ("sdm.steps = 1: must be >= 2 (or 0 = automatic)").
@@ -76,6 +89,8 @@ struct SdmResult {
   int cutting_steps = 0;       // of which with the tool in the cut
   int map_dimension = 0;       // 2 n_modes + d * steps
   int krylov_dimension = 0;    // Krylov vectors used (0 for the dense solver)
+  bool warm_started = false;   // the Arnoldi start vector was the previous call's eigenvector
+  bool reused = false;         // the step matrices (and result) of a previous call were reused
   std::string method() const;  // "sdm-first-order" | "sdm-zeroth-order" (+ "-dense")
 };
 
@@ -90,6 +105,10 @@ class SdmWorkspace {
   SdmWorkspace& operator=(SdmWorkspace&&) noexcept;
   SdmWorkspace(const SdmWorkspace&) = delete;
   SdmWorkspace& operator=(const SdmWorkspace&) = delete;
+
+  // Forgets the warm-start vector and the step matrices kept for reuse: the next call computes
+  // as on a fresh workspace (the gamma optimizer calls it at the first point of every chunk).
+  void restart();
 
   struct Impl;
   Impl& impl() { return *impl_; }
