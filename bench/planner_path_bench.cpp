@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 
@@ -97,6 +98,7 @@ std::vector<planner::ClPoint> zigzag(int points) {
 struct Run {
   planner::GammaPlan plan;
   double seconds = 0.0;
+  double cpu_seconds = 0.0;  // process CPU time (the machine may be shared)
 };
 
 Run run(const cellsim::PaperCell& cell, const idw::PostureMap& map,
@@ -108,8 +110,10 @@ Run run(const cellsim::PaperCell& cell, const idw::PostureMap& map,
   inputs.modes = planner::modes_from_map(map);
   inputs.response = planner::dynamic_response_evaluator();
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   auto plan = planner::plan_gamma(inputs, options);
   Run out;
+  out.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!plan) {
     std::fprintf(stderr, "plan: %s\n", plan.error().message.c_str());
@@ -126,9 +130,10 @@ Run run(const cellsim::PaperCell& cell, const idw::PostureMap& map,
 void print(const char* name, const Run& r, int points) {
   const auto& s = r.plan.sweep;
   std::printf(
-      "%-26s %7d points %8.1f s  %7.3f ms/point  evaluated %lld interpolated %lld  solves %lld "
+      "%-26s %7d points %8.1f s (CPU %.1f s, %.3f ms/node)  evaluated %lld interpolated %lld  solves %lld "
       "(warm %lld, %.2f Krylov vectors each) reused %lld\n",
-      name, points, r.seconds, 1e3 * r.seconds / points, s.nodes_evaluated, s.nodes_interpolated,
+      name, points, r.seconds, r.cpu_seconds,
+      1e3 * r.cpu_seconds / double(points * r.plan.gammas_rad.size()), s.nodes_evaluated, s.nodes_interpolated,
       s.sdm_solves, s.sdm_warm_started,
       s.sdm_solves > 0 ? double(s.krylov_vectors) / double(s.sdm_solves) : 0.0, s.sdm_reused);
   std::fflush(stdout);
@@ -190,11 +195,19 @@ int main(int argc, char** argv) {
   int differing = 0;
   double max_rho = 0.0, max_dri_rel = 0.0;
   for (int p = 0; p < n_sub; ++p) {
-    if (full_sub.plan.points[p].chosen != fast_sub.plan.points[p].chosen) ++differing;
+    if (full_sub.plan.points[p].chosen != fast_sub.plan.points[p].chosen) {
+      if (++differing <= 5)
+        std::printf("  point %d: gamma index %d (full) vs %d (shortcuts)\n", p + 1,
+                    full_sub.plan.points[p].chosen, fast_sub.plan.points[p].chosen);
+    }
     for (std::size_t g = 0; g < full_sub.plan.gammas_rad.size(); ++g) {
       const auto& a = full_sub.plan.candidates[p][g];
       const auto& b = fast_sub.plan.candidates[p][g];
-      if (a.reason != b.reason) ++differing;
+      if (a.reason != b.reason && ++differing <= 5) {
+        std::printf("  point %d gamma %zu: %s (rho %.6f) vs %s (rho %.6f%s)\n", p + 1, g,
+                    planner::to_string(a.reason), a.spectral_radius, planner::to_string(b.reason),
+                    b.spectral_radius, b.interpolated ? ", interpolated" : "");
+      }
       if (std::isfinite(a.spectral_radius) && std::isfinite(b.spectral_radius))
         max_rho = std::max(max_rho, std::abs(a.spectral_radius - b.spectral_radius));
       if (a.has_response && b.has_response)
@@ -209,11 +222,14 @@ int main(int argc, char** argv) {
     const Run fast_all = run(cell, map, path, fast);
     print("shortcuts (whole path)", fast_all, points);
     const double full_extrapolated = full_sub.seconds * points / n_sub;
-    std::printf("full evaluation of the whole path, extrapolated from the sub-path: %.1f s; "
-                "ratio full / shortcuts %.2f\n",
-                full_extrapolated, full_extrapolated / fast_all.seconds);
+    const double full_cpu_extrapolated = full_sub.cpu_seconds * points / n_sub;
+    std::printf("full evaluation of the whole path, extrapolated from the sub-path: %.1f s "
+                "(CPU %.1f s); ratio full / shortcuts %.2f (CPU %.2f)\n",
+                full_extrapolated, full_cpu_extrapolated, full_extrapolated / fast_all.seconds,
+                full_cpu_extrapolated / fast_all.cpu_seconds);
   } else {
-    std::printf("ratio full / shortcuts %.2f\n", full_sub.seconds / fast_sub.seconds);
+    std::printf("ratio full / shortcuts %.2f (CPU %.2f)\n", full_sub.seconds / fast_sub.seconds,
+                full_sub.cpu_seconds / fast_sub.cpu_seconds);
   }
   return differing == 0 ? 0 : 1;
 }

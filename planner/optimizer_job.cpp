@@ -84,7 +84,36 @@ FileSchema make_schema() {
                  "map's reach"),
         K("dynamics", KeyType::kBoolean)
             .fallback("true")
-            .doc("false: kinematics only (no map, no cut tables needed)")}},
+            .doc("false: kinematics only (no map, no cut tables needed)"),
+        K("warm_start", KeyType::kBoolean)
+            .fallback("false")
+            .doc("start each Arnoldi solve from the previous point's dominant eigenvector (same "
+                 "gamma, same chunk)"),
+        K("reuse_tolerance", KeyType::kReal)
+            .fallback("0")
+            .at_least(0.0)
+            .at_most(0.01)
+            .doc("reuse the previous point's SDM step matrices while every mode differs by at most "
+                 "this (relative; absolute on unit shapes) and rho is farther than 0.05 from 1; 0 "
+                 "= off"),
+        K("adaptive_stride", KeyType::kInteger)
+            .fallback(std::to_string(g.adaptive_stride))
+            .at_least(1)
+            .at_most(1024)
+            .doc("SDM and response at every n-th point of a chunk, the rest interpolated where "
+                 "the neighbours agree (1 = every point)"),
+        K("adaptive_rho_tolerance", KeyType::kReal)
+            .fallback(message_number(g.adaptive_rho_tolerance))
+            .above(0.0)
+            .below(1.0)
+            .doc("adaptive: neighbours whose spectral radii differ by more (or lie closer to 1) "
+                 "are refined"),
+        K("adaptive_dri_tolerance", KeyType::kReal)
+            .fallback(message_number(g.adaptive_dri_tolerance))
+            .above(0.0)
+            .below(1.0)
+            .doc("adaptive: neighbours whose objective or dri differ by more (relative) are "
+                 "refined")}},
   };
   return schema;
 }
@@ -112,7 +141,12 @@ Expected<void> read_gamma(const TomlTable& t, GammaSearchOptions& o) {
                   assign_deg(t.real("step_deg"), o.gamma_step_rad),
                   assign_deg(t.real("max_joint_jump_deg"), o.max_joint_jump_rad),
                   assign(t.integer("threads"), o.threads), assign(t.boolean("smooth"), o.smooth),
-                  assign(t.boolean("dynamics"), o.dynamics)}) {
+                  assign(t.boolean("dynamics"), o.dynamics),
+                  assign(t.boolean("warm_start"), o.sdm.warm_start),
+                  assign(t.real("reuse_tolerance"), o.sdm.reuse_tolerance),
+                  assign(t.integer("adaptive_stride"), o.adaptive_stride),
+                  assign(t.real("adaptive_rho_tolerance"), o.adaptive_rho_tolerance),
+                  assign(t.real("adaptive_dri_tolerance"), o.adaptive_dri_tolerance)}) {
     if (!ok) return ok;
   }
   // Per degree in the file, per radian inside.
@@ -187,7 +221,10 @@ Expected<OptimizerJob> parse_optimizer_job(const TomlDocument& document, bool ma
     auto cut = stability::parse_job_file(document, read);
     if (!cut) return tl::unexpected(cut.error());
     job.cut = std::move(*cut);
+    const stability::SdmOptions shortcuts = job.options.sdm;  // [gamma]'s path shortcuts
     job.options.sdm = job.cut.sdm;
+    job.options.sdm.warm_start = shortcuts.warm_start;
+    job.options.sdm.reuse_tolerance = shortcuts.reuse_tolerance;
   }
 
   auto robot_file = root.path("robot");

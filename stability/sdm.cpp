@@ -98,6 +98,10 @@ Expected<void> check(const SdmOptions& o) {
     return fail("sdm.warm_krylov_dimension = " + std::to_string(o.warm_krylov_dimension) +
                 ": must be >= 2");
   }
+  if (!(o.reuse_rho_margin >= 0.0 && o.reuse_rho_margin < 1.0)) {
+    return fail("sdm.reuse_rho_margin = " + std::to_string(o.reuse_rho_margin) +
+                ": must lie in [0, 1)");
+  }
   if (!(o.reuse_tolerance >= 0.0 && o.reuse_tolerance < 1.0)) {
     return fail("sdm.reuse_tolerance = " + std::to_string(o.reuse_tolerance) +
                 ": must lie in [0, 1)");
@@ -446,6 +450,7 @@ SdmResult sdm_stability_unchecked(const MillingJob& job, const SdmOptions& optio
       w.cached_options.order == options.order &&
       w.cached_options.eigen_solver == options.eigen_solver &&
       w.maps_depth_m == job.cut.axial_depth_m &&
+      std::abs(w.last_result.spectral_radius - 1.0) > options.reuse_rho_margin &&
       same_model(job, w.cached_job, options.reuse_tolerance)) {
     // The same step matrices give the same Floquet map, hence the same multipliers.
     SdmResult result = w.last_result;

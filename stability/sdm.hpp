@@ -71,8 +71,10 @@ struct SdmOptions {
   // differs from the model the workspace's step matrices were built with by at most this
   // (relative on frequency, damping ratio and modal mass; absolute on each in-plane shape
   // component of a unit shape), the matrices, hence the Floquet map and its spectral radius, are
-  // reused (SdmResult::reused). 0 = rebuilt for any change (no reuse).
+  // reused (SdmResult::reused). 0 = rebuilt for any change (no reuse). Never near the stability
+  // limit: a result whose spectral radius is within reuse_rho_margin of 1 is not reused.
   double reuse_tolerance = 0.0;
+  double reuse_rho_margin = 0.05;
 };
 
 // Checks the options; the error names the key ("sdm.steps = 1: must be >= 2 (or 0 = automatic)").
