@@ -5,7 +5,7 @@
 // the full evaluation.
 //
 //   build/bench/redmill_planner_path_bench [--points 100000] [--check-points 10000]
-//       [--stride 8] [--reuse 1e-4] [--threads 2] [--csv FILE]
+//       [--stride 8] [--reuse 1e-4] [--threads 2] [--chunk 16] [--csv FILE] [--check 0|1]
 //
 // 1. The full evaluation and the shortcuts on the first --check-points points: times, the gamma
 //    sequences (must be identical), the largest spectral radius and objective differences.
@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
   int stride = 8;
   double reuse = 1e-4;
   std::string csv;
+  bool check = true;  // --check 0: the shortcuts on the whole path only (for profiling)
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* value = argv[i + 1];
@@ -158,6 +159,8 @@ int main(int argc, char** argv) {
     else if (key == "--reuse") reuse = std::atof(value);
     else if (key == "--threads") full.threads = std::atoi(value);
     else if (key == "--csv") csv = value;
+    else if (key == "--chunk") full.chunk_points = std::atoi(value);
+    else if (key == "--check") check = std::atoi(value) != 0;
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -185,6 +188,10 @@ int main(int argc, char** argv) {
               points, full.gamma_grid().size(), full.threads, reuse, stride,
               fast.adaptive_rho_tolerance, fast.adaptive_dri_tolerance);
 
+  if (!check) {
+    print("shortcuts (whole path)", run(cell, map, path, fast), points);
+    return 0;
+  }
   const std::vector<planner::ClPoint> sub(path.begin(),
                                           path.begin() + std::min(points, check_points));
   const int n_sub = static_cast<int>(sub.size());

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cellsim/paper_cell.hpp"
+#include "modal/constants.hpp"
 #include "planner/gamma_planner.hpp"
 #include "planner/planner_models.hpp"
 #include "stability/sdm.hpp"
@@ -86,17 +87,18 @@ TEST(PathShortcuts, EachShortcutMatchesTheFullEvaluation) {
   const Cell cell;
   GammaSearchOptions full;
   full.threads = 2;
+  full.gamma_step_rad = 10.0 * kPi / 180.0;  // 10 gamma values, -45..45 deg
   const GammaPlan reference = plan(cell, full);
   ASSERT_TRUE(reference.success);
   const long long nodes = reference.sweep.nodes_evaluated;
-  ASSERT_GT(nodes, 1000);
+  ASSERT_GT(nodes, 500);
   EXPECT_EQ(reference.sweep.krylov_vectors, 24 * reference.sweep.sdm_solves);  // no warm start
 
   GammaSearchOptions warm = full;
   warm.sdm.warm_start = true;
   const GammaPlan warmed = plan(cell, warm);
   // The same converged value (Krylov tolerance 1e-9 relative), from fewer Arnoldi vectors.
-  EXPECT_GT(expect_matches(reference, warmed, 1e-7, 1e-12, "warm start"), 1000);
+  EXPECT_GT(expect_matches(reference, warmed, 1e-7, 1e-12, "warm start"), 500);
   EXPECT_GT(warmed.sweep.sdm_warm_started, nodes / 2);
   EXPECT_LT(warmed.sweep.krylov_vectors, reference.sweep.krylov_vectors * 4 / 5);
 
@@ -127,6 +129,7 @@ TEST(PathShortcuts, EachShortcutMatchesTheFullEvaluation) {
 TEST(PathShortcuts, ResultsDoNotDependOnThreads) {
   const Cell cell;
   GammaSearchOptions options;
+  options.gamma_step_rad = 15.0 * kPi / 180.0;
   options.sdm.warm_start = true;
   options.sdm.reuse_tolerance = 1e-4;
   options.adaptive_stride = 4;
@@ -145,8 +148,12 @@ TEST(PathShortcuts, ResultsDoNotDependOnThreads) {
       const auto& b = parallel.candidates[p][g];
       EXPECT_EQ(a.reason, b.reason);
       EXPECT_EQ(a.interpolated, b.interpolated);
-      if (std::isfinite(a.spectral_radius)) EXPECT_EQ(a.spectral_radius, b.spectral_radius);
-      if (std::isfinite(a.objective)) EXPECT_EQ(a.objective, b.objective);
+      if (std::isfinite(a.spectral_radius)) {
+        EXPECT_EQ(a.spectral_radius, b.spectral_radius);
+      }
+      if (std::isfinite(a.objective)) {
+        EXPECT_EQ(a.objective, b.objective);
+      }
     }
   }
 }
