@@ -149,7 +149,8 @@ int main(int argc, char** argv) {
   int stride = 8;
   double reuse = 1e-4;
   std::string csv;
-  bool check = true;  // --check 0: the shortcuts on the whole path only (for profiling)
+  bool check = true;
+  double rho_tolerance = planner::GammaSearchOptions{}.adaptive_rho_tolerance;  // --check 0: the shortcuts on the whole path only (for profiling)
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* value = argv[i + 1];
@@ -160,6 +161,7 @@ int main(int argc, char** argv) {
     else if (key == "--threads") full.threads = std::atoi(value);
     else if (key == "--csv") csv = value;
     else if (key == "--chunk") full.chunk_points = std::atoi(value);
+    else if (key == "--rho-tol") rho_tolerance = std::atof(value);
     else if (key == "--check") check = std::atoi(value) != 0;
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
   fast.sdm.warm_start = true;
   fast.sdm.reuse_tolerance = reuse;
   fast.adaptive_stride = stride;
+  fast.adaptive_rho_tolerance = rho_tolerance;
 
   cellsim::PaperCell cell = cellsim::paper_cell();
   cell.dynamics.spindle_mode = false;
@@ -197,6 +200,26 @@ int main(int argc, char** argv) {
   const int n_sub = static_cast<int>(sub.size());
   const Run full_sub = run(cell, map, sub, full);
   print("full (check sub-path)", full_sub, n_sub);
+  if (std::getenv("S4_DIAG")) {
+    int best = 0, reason = 0, rho_diff = 0, rho_one = 0, dri = 0, pairs = 0;
+    const auto& c = full_sub.plan.candidates;
+    for (int p = 0; p + 8 < n_sub; p += 8) {
+      ++pairs;
+      if (full_sub.plan.points[p].per_point_best != full_sub.plan.points[p + 8].per_point_best) ++best;
+      bool r = false, d = false, o = false, q = false;
+      for (std::size_t g = 0; g < c[p].size(); ++g) {
+        const auto& a = c[p][g]; const auto& b = c[p + 8][g];
+        if (a.reason != b.reason) r = true;
+        if (std::isfinite(a.spectral_radius) && std::isfinite(b.spectral_radius)) {
+          if (std::abs(a.spectral_radius - b.spectral_radius) > rho_tolerance) d = true;
+          if (std::abs(a.spectral_radius - 1) <= rho_tolerance || std::abs(b.spectral_radius - 1) <= rho_tolerance) o = true;
+        }
+        if (a.has_response && b.has_response && std::abs(a.objective - b.objective) > 0.02 * std::max(a.objective, b.objective)) q = true;
+      }
+      reason += r; rho_diff += d; rho_one += o; dri += q;
+    }
+    std::printf("diag pairs %d: best %d reason %d rho_diff %d rho_near_1 %d dri %d\n", pairs, best, reason, rho_diff, rho_one, dri);
+  }
   const Run fast_sub = run(cell, map, sub, fast);
   print("shortcuts (check sub-path)", fast_sub, n_sub);
   int differing = 0;

@@ -165,7 +165,8 @@ bool same_model(const MillingJob& a, const MillingJob& b, double tolerance = 0.0
 
 // exp(a) into `out` by scaling and squaring with a degree-12 Taylor polynomial (the scaled
 // norm is <= 1/4, so the truncation error is below 1e-16 relative). Uses only the buffers given.
-void expm(const MatrixXd& a, MatrixXd& out, MatrixXd& term, MatrixXd& tmp) {
+template <class Matrix>
+void expm(const Matrix& a, Matrix& out, Matrix& term, Matrix& tmp) {
   const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
   int squarings = 0;
   if (norm > 0.25) squarings = int(std::ceil(std::log2(norm / 0.25)));
@@ -200,6 +201,35 @@ void set_model(SdmWorkspace::Impl& w, const MillingJob& job) {
     w.omega(r) = om;
     w.damping2(r) = 2.0 * m.damping_ratio * om;
     w.inv_mass_omega(r) = 1.0 / (m.modal_mass_kg * om);
+  }
+}
+
+// exp(w.aug) into w.expo. The usual sizes (2 n + 2 d = 4 .. 12: one or two modes per direction)
+// run on fixed-size matrices, which the compiler unrolls: the exponentials were a third of a
+// path node's cost (docs/optimizer.md, "Cheaper nodes along a path").
+template <int S>
+void expm_fixed(const MatrixXd& a, MatrixXd& out) {
+  using Fixed = Eigen::Matrix<double, S, S>;
+  const Fixed in = a;
+  Fixed result, term, tmp;
+  expm(in, result, term, tmp);
+  out = result;
+}
+
+void expm_of_size(const MatrixXd& a, SdmWorkspace::Impl& w) {
+  switch (a.rows()) {
+    case 4:
+      return expm_fixed<4>(a, w.expo);
+    case 6:
+      return expm_fixed<6>(a, w.expo);
+    case 8:
+      return expm_fixed<8>(a, w.expo);
+    case 10:
+      return expm_fixed<10>(a, w.expo);
+    case 12:
+      return expm_fixed<12>(a, w.expo);
+    default:
+      return expm(a, w.expo, w.term, w.tmp);
   }
 }
 
@@ -243,7 +273,7 @@ void build_step_maps(SdmWorkspace::Impl& w, double depth_m, SdmOrder order) {
       }
       for (int f = 0; f < d; ++f) e(2 * n + f, 2 * n + d + f) = 1.0;
     }
-    expm(e, w.expo, w.term, w.tmp);
+    expm_of_size(e, w);
     w.p_all.middleCols(2 * n * i, 2 * n) = w.expo.topLeftCorner(2 * n, 2 * n);
     auto qa = w.qa_all.middleCols(d * i, d);
     auto qb = w.qb_all.middleCols(d * i, d);
