@@ -5,7 +5,7 @@
 // the full evaluation.
 //
 //   build/bench/redmill_planner_path_bench [--points 100000] [--check-points 10000]
-//       [--stride 8] [--reuse 1e-4] [--threads 2] [--chunk 16] [--csv FILE] [--check 0|1]
+//       [--stride 8] [--reuse 1e-4] [--threads 2] [--chunk 32] [--csv FILE] [--check 0|1]
 //
 // 1. The full evaluation and the shortcuts on the first --check-points points: times, the gamma
 //    sequences (must be identical), the largest spectral radius and objective differences.
@@ -130,11 +130,12 @@ Run run(const cellsim::PaperCell& cell, const idw::PostureMap& map,
 void print(const char* name, const Run& r, int points) {
   const auto& s = r.plan.sweep;
   std::printf(
-      "%-26s %7d points %8.1f s (CPU %.1f s, %.3f ms/node)  evaluated %lld interpolated %lld  solves %lld "
+      "%-26s %7d points %8.1f s (CPU %.1f s, %.3f ms/node)  evaluated %lld interpolated %lld  "
+      "solves %lld "
       "(warm %lld, %.2f Krylov vectors each) reused %lld\n",
       name, points, r.seconds, r.cpu_seconds,
-      1e3 * r.cpu_seconds / double(points * r.plan.gammas_rad.size()), s.nodes_evaluated, s.nodes_interpolated,
-      s.sdm_solves, s.sdm_warm_started,
+      1e3 * r.cpu_seconds / double(points * r.plan.gammas_rad.size()), s.nodes_evaluated,
+      s.nodes_interpolated, s.sdm_solves, s.sdm_warm_started,
       s.sdm_solves > 0 ? double(s.krylov_vectors) / double(s.sdm_solves) : 0.0, s.sdm_reused);
   std::fflush(stdout);
 }
@@ -146,23 +147,35 @@ int main(int argc, char** argv) {
   int check_points = 10000;
   planner::GammaSearchOptions full;
   full.threads = 2;
+  full.chunk_points = 32;
   int stride = 8;
   double reuse = 1e-4;
   std::string csv;
   bool check = true;
-  double rho_tolerance = planner::GammaSearchOptions{}.adaptive_rho_tolerance;  // --check 0: the shortcuts on the whole path only (for profiling)
+  double rho_tolerance =
+      planner::GammaSearchOptions{}.adaptive_rho_tolerance;  // --check 0: the shortcuts on the
+                                                             // whole path only (for profiling)
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* value = argv[i + 1];
-    if (key == "--points") points = std::atoi(value);
-    else if (key == "--check-points") check_points = std::atoi(value);
-    else if (key == "--stride") stride = std::atoi(value);
-    else if (key == "--reuse") reuse = std::atof(value);
-    else if (key == "--threads") full.threads = std::atoi(value);
-    else if (key == "--csv") csv = value;
-    else if (key == "--chunk") full.chunk_points = std::atoi(value);
-    else if (key == "--rho-tol") rho_tolerance = std::atof(value);
-    else if (key == "--check") check = std::atoi(value) != 0;
+    if (key == "--points")
+      points = std::atoi(value);
+    else if (key == "--check-points")
+      check_points = std::atoi(value);
+    else if (key == "--stride")
+      stride = std::atoi(value);
+    else if (key == "--reuse")
+      reuse = std::atof(value);
+    else if (key == "--threads")
+      full.threads = std::atoi(value);
+    else if (key == "--csv")
+      csv = value;
+    else if (key == "--chunk")
+      full.chunk_points = std::atoi(value);
+    else if (key == "--rho-tol")
+      rho_tolerance = std::atof(value);
+    else if (key == "--check")
+      check = std::atoi(value) != 0;
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -186,10 +199,11 @@ int main(int argc, char** argv) {
           << p.position_m.z() * 1e3 << ",0,0,1\n";
     }
   }
-  std::printf("zig-zag path over 300 x 300 mm, %d points x %zu gamma, %d threads; shortcuts: "
-              "warm start, reuse tolerance %g, adaptive stride %d (rho tol %g, dri tol %g)\n",
-              points, full.gamma_grid().size(), full.threads, reuse, stride,
-              fast.adaptive_rho_tolerance, fast.adaptive_dri_tolerance);
+  std::printf(
+      "zig-zag path over 300 x 300 mm, %d points x %zu gamma, %d threads; shortcuts: "
+      "warm start, reuse tolerance %g, adaptive stride %d (rho tol %g, dri tol %g)\n",
+      points, full.gamma_grid().size(), full.threads, reuse, stride, fast.adaptive_rho_tolerance,
+      fast.adaptive_dri_tolerance);
 
   if (!check) {
     print("shortcuts (whole path)", run(cell, map, path, fast), points);
@@ -205,20 +219,30 @@ int main(int argc, char** argv) {
     const auto& c = full_sub.plan.candidates;
     for (int p = 0; p + 8 < n_sub; p += 8) {
       ++pairs;
-      if (full_sub.plan.points[p].per_point_best != full_sub.plan.points[p + 8].per_point_best) ++best;
+      if (full_sub.plan.points[p].per_point_best != full_sub.plan.points[p + 8].per_point_best)
+        ++best;
       bool r = false, d = false, o = false, q = false;
       for (std::size_t g = 0; g < c[p].size(); ++g) {
-        const auto& a = c[p][g]; const auto& b = c[p + 8][g];
+        const auto& a = c[p][g];
+        const auto& b = c[p + 8][g];
         if (a.reason != b.reason) r = true;
         if (std::isfinite(a.spectral_radius) && std::isfinite(b.spectral_radius)) {
           if (std::abs(a.spectral_radius - b.spectral_radius) > rho_tolerance) d = true;
-          if (std::abs(a.spectral_radius - 1) <= rho_tolerance || std::abs(b.spectral_radius - 1) <= rho_tolerance) o = true;
+          if (std::abs(a.spectral_radius - 1) <= rho_tolerance ||
+              std::abs(b.spectral_radius - 1) <= rho_tolerance)
+            o = true;
         }
-        if (a.has_response && b.has_response && std::abs(a.objective - b.objective) > 0.02 * std::max(a.objective, b.objective)) q = true;
+        if (a.has_response && b.has_response &&
+            std::abs(a.objective - b.objective) > 0.02 * std::max(a.objective, b.objective))
+          q = true;
       }
-      reason += r; rho_diff += d; rho_one += o; dri += q;
+      reason += r;
+      rho_diff += d;
+      rho_one += o;
+      dri += q;
     }
-    std::printf("diag pairs %d: best %d reason %d rho_diff %d rho_near_1 %d dri %d\n", pairs, best, reason, rho_diff, rho_one, dri);
+    std::printf("diag pairs %d: best %d reason %d rho_diff %d rho_near_1 %d dri %d\n", pairs, best,
+                reason, rho_diff, rho_one, dri);
   }
   const Run fast_sub = run(cell, map, sub, fast);
   print("shortcuts (check sub-path)", fast_sub, n_sub);
@@ -245,18 +269,20 @@ int main(int argc, char** argv) {
             std::max(max_dri_rel, std::abs(a.response.dri - b.response.dri) / a.response.dri);
     }
   }
-  std::printf("check on %d points: %d differing choices or reasons, max |d rho| %.3g, max "
-              "relative |d dri| %.3g\n",
-              n_sub, differing, max_rho, max_dri_rel);
+  std::printf(
+      "check on %d points: %d differing choices or reasons, max |d rho| %.3g, max "
+      "relative |d dri| %.3g\n",
+      n_sub, differing, max_rho, max_dri_rel);
   if (points > n_sub) {
     const Run fast_all = run(cell, map, path, fast);
     print("shortcuts (whole path)", fast_all, points);
     const double full_extrapolated = full_sub.seconds * points / n_sub;
     const double full_cpu_extrapolated = full_sub.cpu_seconds * points / n_sub;
-    std::printf("full evaluation of the whole path, extrapolated from the sub-path: %.1f s "
-                "(CPU %.1f s); ratio full / shortcuts %.2f (CPU %.2f)\n",
-                full_extrapolated, full_cpu_extrapolated, full_extrapolated / fast_all.seconds,
-                full_cpu_extrapolated / fast_all.cpu_seconds);
+    std::printf(
+        "full evaluation of the whole path, extrapolated from the sub-path: %.1f s "
+        "(CPU %.1f s); ratio full / shortcuts %.2f (CPU %.2f)\n",
+        full_extrapolated, full_cpu_extrapolated, full_extrapolated / fast_all.seconds,
+        full_cpu_extrapolated / fast_all.cpu_seconds);
   } else {
     std::printf("ratio full / shortcuts %.2f (CPU %.2f)\n", full_sub.seconds / fast_sub.seconds,
                 full_sub.cpu_seconds / fast_sub.cpu_seconds);

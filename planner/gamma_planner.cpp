@@ -158,8 +158,8 @@ class NoteSet {
 // projection only (the adaptive sweep interpolates the rest).
 void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const ClPoint& point,
                        const GammaSearchOptions& options, stability::SdmWorkspace& workspace,
-                       const ResponseEvaluator& response, NoteSet& notes,
-                       GammaCandidate& candidate, SweepStats& stats, bool model_only = false) {
+                       const ResponseEvaluator& response, NoteSet& notes, GammaCandidate& candidate,
+                       SweepStats& stats, bool model_only = false) {
   auto modes = inputs.modes(candidate.q);  // base frame
   if (!modes) {
     candidate.reason = Constraint::kModel;
@@ -280,7 +280,8 @@ bool evaluate_chunk(const PlannerInputs& inputs, const std::vector<PointCut>& cu
   // Interior points of [a, b]: interpolated where the rows agree, else bisected.
   const std::function<bool(int, int)> refine = [&](int a, int b) -> bool {
     if (b - a <= 1) return true;
-    if (!cutting(a) || !cutting(b) || !rows_agree(plan.candidates[a], plan.candidates[b], options)) {
+    if (!cutting(a) || !cutting(b) ||
+        !rows_agree(plan.candidates[a], plan.candidates[b], options)) {
       const int mid = a + (b - a) / 2;
       if (!evaluate_point(mid)) return false;
       return refine(a, mid) && refine(mid, b);

@@ -14,8 +14,7 @@ bool close_relative(double a, double b, double tolerance) {
   return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
 }
 
-stability::Roughness lerp(const stability::Roughness& a, const stability::Roughness& b,
-                          double t) {
+stability::Roughness lerp(const stability::Roughness& a, const stability::Roughness& b, double t) {
   stability::Roughness r = a;
   r.ra_m = lerp(a.ra_m, b.ra_m, t);
   r.rq_m = lerp(a.rq_m, b.rq_m, t);

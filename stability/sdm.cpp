@@ -330,8 +330,8 @@ std::complex<double> arnoldi_dominant(SdmWorkspace::Impl& w, const SdmOptions& o
   const int dim = 2 * w.n + w.d * w.grid.steps();
   const int k_max = dim;
   warm_started = options.warm_start && w.warm.size() == dim;
-  int k_target = std::min(warm_started ? options.warm_krylov_dimension : options.krylov_dimension,
-                          k_max);
+  int k_target =
+      std::min(warm_started ? options.warm_krylov_dimension : options.krylov_dimension, k_max);
   if (w.basis.rows() != dim || w.basis.cols() < k_target + 1) {
     w.basis.resize(dim, std::max<int>(k_target + 1, int(w.basis.cols())));
   }

@@ -59,7 +59,8 @@ std::string every_key_job() {
          "\n[path]\ncl_file = \"" + (data / "slots.csv").string() +
          "\"\n\n[gamma]\nmin_deg = -30\nmax_deg = 20\nstep_deg = 2.5\nobjective = \"ra\"\n"
          "smooth = false\njoint_jump_weight_per_deg = 0.5\nmax_joint_jump_deg = 12\n"
-         "threads = 3\ndynamics = true\n";
+         "threads = 3\ndynamics = true\nwarm_start = true\nreuse_tolerance = 2e-5\n"
+         "adaptive_stride = 6\nadaptive_rho_tolerance = 0.004\nadaptive_dri_tolerance = 0.03\n";
 }
 
 Expected<OptimizerJob> parse(const std::string& text, bool map_elsewhere = false) {
@@ -97,6 +98,12 @@ TEST(OptimizerJob, ReadsEveryKey) {
   EXPECT_EQ(job->cut.response.definition, stability::DriDefinition::kLiteral);
   EXPECT_EQ(o.sdm.steps, 30);
   EXPECT_TRUE(job->cut.job.modes.x.empty() && job->cut.job.modes.y.empty());
+  // The path shortcuts ([gamma], kept beside the [sdm] table's settings).
+  EXPECT_TRUE(o.sdm.warm_start);
+  EXPECT_EQ(o.sdm.reuse_tolerance, 2e-5);
+  EXPECT_EQ(o.adaptive_stride, 6);
+  EXPECT_EQ(o.adaptive_rho_tolerance, 0.004);
+  EXPECT_EQ(o.adaptive_dri_tolerance, 0.03);
 }
 
 TEST(OptimizerJob, PathsAreRelativeToTheJobFile) {
@@ -122,7 +129,12 @@ TEST(OptimizerJob, ErrorsNameFileKeyAndValue) {
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "treads = 3")),
             "job.toml: gamma.treads = 3: unknown key (valid keys of [gamma]: min_deg, max_deg, "
             "step_deg, objective, smooth, joint_jump_weight_per_deg, max_joint_jump_deg, threads, "
-            "extrapolation, max_map_relative_sd, dynamics)");
+            "extrapolation, max_map_relative_sd, dynamics, warm_start, reuse_tolerance, "
+            "adaptive_stride, adaptive_rho_tolerance, adaptive_dri_tolerance)");
+  EXPECT_EQ(error_of(replaced(t, "adaptive_stride = 6", "adaptive_stride = 0")),
+            "job.toml: gamma.adaptive_stride = 0: must lie in [1, 1024]");
+  EXPECT_EQ(error_of(replaced(t, "reuse_tolerance = 2e-5", "reuse_tolerance = 0.5")),
+            "job.toml: gamma.reuse_tolerance = 0.5: must lie in [0, 0.01]");
   EXPECT_EQ(
       error_of(replaced(t, "[path]\ncl_file", "[path]\nfile")).rfind("job.toml: path.file = ", 0),
       0u);
