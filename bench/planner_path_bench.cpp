@@ -6,6 +6,7 @@
 //
 //   build/bench/redmill_planner_path_bench [--points 100000] [--check-points 10000]
 //       [--stride 8] [--reuse 1e-4] [--threads 2] [--chunk 32] [--csv FILE] [--check 0|1]
+//       [--rho-tol 0.01] [--diagnose 0|1]
 //
 // 1. The full evaluation and the shortcuts on the first --check-points points: times, the gamma
 //    sequences (must be identical), the largest spectral radius and objective differences.
@@ -152,6 +153,8 @@ int main(int argc, char** argv) {
   double reuse = 1e-4;
   std::string csv;
   bool check = true;
+  // --diagnose 1: on the full sub-path, why rows 8 points apart would not be interpolated.
+  bool diagnose = false;
   double rho_tolerance =
       planner::GammaSearchOptions{}.adaptive_rho_tolerance;  // --check 0: the shortcuts on the
                                                              // whole path only (for profiling)
@@ -214,7 +217,7 @@ int main(int argc, char** argv) {
   const int n_sub = static_cast<int>(sub.size());
   const Run full_sub = run(cell, map, sub, full);
   print("full (check sub-path)", full_sub, n_sub);
-  if (std::getenv("S4_DIAG")) {
+  if (diagnose) {
     int best = 0, reason = 0, rho_diff = 0, rho_one = 0, dri = 0, pairs = 0;
     const auto& c = full_sub.plan.candidates;
     for (int p = 0; p + 8 < n_sub; p += 8) {
