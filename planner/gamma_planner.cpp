@@ -271,11 +271,26 @@ bool evaluate_chunk(const PlannerInputs& inputs, const std::vector<PointCut>& cu
     }
     return true;
   }
-  // Adaptive: anchors every stride points and at the last point; a non-cutting point is an
-  // anchor too (it has no dynamics to interpolate across).
+  // Adaptive: anchors every stride points and at the last point. A non-cutting point is an
+  // anchor too (it has no dynamics to interpolate across), and so are both sides of a break in
+  // the cut: the feed direction or the tool axis turning by more than 2 deg between consecutive
+  // points (a corner, a stepover) or a change of feed per tooth. Interpolation only spans a
+  // smoothly varying cut.
+  const double cos_break = std::cos(deg_to_rad(2.0));
+  const auto cut_break = [&](int p) {  // between p - 1 and p
+    if (p <= chunk.begin || p >= chunk.end) return false;
+    const PointCut& a = cuts[static_cast<std::size_t>(p - 1)];
+    const PointCut& b = cuts[static_cast<std::size_t>(p)];
+    return a.frame.feed.dot(b.frame.feed) < cos_break ||
+           a.frame.axis.dot(b.frame.axis) < cos_break ||
+           a.job.cut.feed_per_tooth_m != b.job.cut.feed_per_tooth_m;
+  };
   std::vector<int> anchors;
   for (int p = chunk.begin; p < chunk.end; ++p) {
-    if ((p - chunk.begin) % stride == 0 || p + 1 == chunk.end || !cutting(p)) anchors.push_back(p);
+    if ((p - chunk.begin) % stride == 0 || p + 1 == chunk.end || !cutting(p) || cut_break(p) ||
+        cut_break(p + 1)) {
+      anchors.push_back(p);
+    }
   }
   // Interior points of [a, b]: interpolated where the rows agree, else bisected.
   const std::function<bool(int, int)> refine = [&](int a, int b) -> bool {

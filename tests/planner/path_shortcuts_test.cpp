@@ -18,15 +18,16 @@ namespace {
 
 using redmill::testing::paper_cut;
 
-// 32 points 1 mm apart along +x, then 32 along +y: a corner where the cutting frame turns by 90
-// deg, so that the adaptive sweep has something to refine.
+// 35 points 1 mm apart along +x, then 29 along +y: a corner where the cutting frame turns by 90
+// deg, away from the adaptive sweep's regular anchors (every 4 or 8 points), where no
+// interpolation may reach across.
 std::vector<ClPoint> corner_path() {
   std::vector<ClPoint> path;
   for (int i = 0; i < 64; ++i) {
     ClPoint point;
     point.id = i + 1;
-    const double x_mm = 870.0 + std::min(i, 31);
-    const double y_mm = -80.0 + std::max(0, i - 31);
+    const double x_mm = 870.0 + std::min(i, 34);
+    const double y_mm = -80.0 + std::max(0, i - 34);
     point.position_m = Eigen::Vector3d(x_mm, y_mm, 121.2) / 1000.0;
     path.push_back(point);
   }
