@@ -8,12 +8,13 @@ namespace {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(GammaCandidate) == 544, "GammaCandidate changed: update plan_codec.cpp");
 static_assert(sizeof(PointPlan) == 56, "PointPlan changed: update plan_codec.cpp");
-static_assert(sizeof(GammaPlan) == 312, "GammaPlan changed: update plan_codec.cpp");
+static_assert(sizeof(GammaPlan) == 360, "GammaPlan changed: update plan_codec.cpp");
 static_assert(sizeof(ClPoint) == 96, "ClPoint changed: update plan_codec.cpp");
 static_assert(sizeof(PlacementOutcome) == 304, "PlacementOutcome changed: update plan_codec.cpp");
 #endif
 // Sent whole: every field, present and future, as long as it stays trivially copyable.
 static_assert(std::is_trivially_copyable_v<ResponseMetrics>);
+static_assert(std::is_trivially_copyable_v<SweepStats>);
 
 template <class Vector>
 void put_vector(ByteWriter& out, const Vector& v) {
@@ -111,6 +112,7 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.objective_draws);
   out.put(static_cast<std::uint64_t>(c.draw_stable.size()));
   for (const bool stable : c.draw_stable) out.put(stable);
+  out.put(c.interpolated);
 }
 
 void get(ByteReader& in, GammaCandidate& c) {
@@ -146,6 +148,7 @@ void get(ByteReader& in, GammaCandidate& c) {
     in.get(stable);
     c.draw_stable.push_back(stable);
   }
+  in.get(c.interpolated);
 }
 
 void put(ByteWriter& out, const GammaPlan& plan) {
@@ -170,6 +173,7 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   out.put(plan.extrapolated_nodes);
   out.put(plan.uncertainty);
   out.put(plan.low_probability_nodes);
+  out.put(plan.sweep);
 }
 
 void get(ByteReader& in, GammaPlan& plan) {
@@ -196,6 +200,7 @@ void get(ByteReader& in, GammaPlan& plan) {
   in.get(plan.extrapolated_nodes);
   in.get(plan.uncertainty);
   in.get(plan.low_probability_nodes);
+  in.get(plan.sweep);
 }
 
 void put(ByteWriter& out, const PlacementOutcome& o) {
