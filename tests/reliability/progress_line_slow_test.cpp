@@ -12,7 +12,7 @@ namespace {
 
 TEST(ProgressLines, ALongLobeRunPrintsProgressLinesOutsideATerminal) {
   redmill::testing::TemporaryFolder dir;
-  // About 15 s of work at 11 ms per spindle speed: more than the 5 s between progress lines.
+  // About 15 s of work at 3 ms per spindle speed: more than the 5 s between progress lines.
   write_text(dir / "job.toml", R"([tool]
 teeth = 3
 diameter_mm = 6.0
@@ -34,13 +34,13 @@ stiffness_n_per_m = 5.0e6
 rpm_min = 4000
 rpm_max = 16000
 depth_max_mm = 8.0
-rpm_points = 1400
+rpm_points = 5000
 threads = 1
 )");
   const Outcome r = run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("redmill: lobes: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("/1400 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/5000 ("), std::string::npos) << r.err;
 }
 
 // Computations that report no progress themselves (one SDM solve, dri's forced response and
