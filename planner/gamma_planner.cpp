@@ -429,9 +429,12 @@ Expected<bool> sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOpti
   // The unit of work is a chunk of consecutive points (node_chunks): a worker evaluates a whole
   // chunk in path order, so what one node may borrow from its neighbour stays inside the chunk
   // and the results do not depend on the number of threads, nor on the processes of a group
-  // (each evaluates the chunks it owns).
+  // (each evaluates the chunks it owns). Without a shortcut no node borrows anything, so every
+  // point is a chunk of its own: a short path still shares out over threads and ranks.
+  const bool borrows =
+      options.sdm.warm_start || options.sdm.reuse_tolerance > 0.0 || options.adaptive_stride > 1;
   const std::vector<PointRange> chunks =
-      node_chunks(static_cast<int>(plan.candidates.size()), options.chunk_points);
+      node_chunks(static_cast<int>(plan.candidates.size()), borrows ? options.chunk_points : 1);
   ProcessGroup* group =
       inputs.group != nullptr && inputs.group->size() > 1 ? inputs.group : nullptr;
   std::vector<std::size_t> owned;

@@ -120,8 +120,8 @@ struct GammaSearchOptions {
   stability::SdmOptions sdm;
   // Worker threads over (point, gamma) nodes; 0 = std::thread::hardware_concurrency().
   int threads = 0;
-  // Points per unit of work of the dynamics sweep (node_chunks); the results do not depend on
-  // the thread count for a given value.
+  // Points per unit of work of the dynamics sweep (node_chunks) when a path shortcut is on
+  // (without one, every point is a unit); the results do not depend on the thread count.
   int chunk_points = 16;
   // Shortcuts along the path (docs/design.md, "Cheaper nodes along a path"). Each one borrows
   // only from the same chunk and starts fresh at its first point, so the results do not depend
