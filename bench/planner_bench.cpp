@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "bench/paper_cell_bench.hpp"
 #include "cellsim/paper_cell.hpp"
 #include "idw/posture_map.hpp"
 #include "modal/constants.hpp"
@@ -21,24 +22,12 @@
 namespace {
 
 using namespace redmill;
+using bench::paper_cut;
 
 cellsim::PaperCell cell_without_spindle_mode() {
   cellsim::PaperCell cell = cellsim::paper_cell();
   cell.dynamics.spindle_mode = false;
   return cell;
-}
-
-stability::MillingJob paper_cut() {
-  stability::MillingJob job;
-  job.tool.teeth = 3;
-  job.tool.diameter_m = 6e-3;
-  job.coefficients = {1661.8e6, 1240.8e6};
-  job.cut.milling = stability::MillingKind::kSlot;
-  job.cut.radial_immersion = 1.0;
-  job.cut.spindle_rpm = 5000.0;
-  job.cut.axial_depth_m = 1e-3;
-  job.cut.feed_per_tooth_m = 120e-3 / (5000.0 * 3.0);
-  return job;
 }
 
 struct Setup {
@@ -53,33 +42,7 @@ Setup& setup() {
     Setup out;
     // The map: the cell's ground truth at its 15 points x gamma -40..40 by 10, kinematics by the
     // planner.
-    std::vector<planner::ClPoint> grid;
-    for (const auto& point : out.cell.points) {
-      planner::ClPoint p;
-      p.id = point.id;
-      p.position_m = point.position_m;
-      grid.push_back(p);
-    }
-    planner::PlannerInputs inputs;
-    inputs.robot = &out.cell.robot;
-    inputs.path = grid;
-    planner::GammaSearchOptions kinematics;
-    kinematics.dynamics = false;
-    kinematics.gamma_min_rad = deg_to_rad(-40);
-    kinematics.gamma_max_rad = deg_to_rad(40);
-    kinematics.gamma_step_rad = deg_to_rad(10);
-    const auto sampled = planner::plan_gamma(inputs, kinematics);
-    std::vector<idw::ModalSample> samples;
-    for (const auto& row : sampled->candidates) {
-      for (const auto& c : row) {
-        if (!c.has_q) continue;
-        idw::ModalSample sample;
-        for (int j = 0; j < 6; ++j) sample.q_rad[j] = c.q[j];
-        const auto modes = cellsim::ground_truth_modes(out.cell, c.q);
-        sample.modes = {modes.x, modes.y};
-        samples.push_back(sample);
-      }
-    }
+    std::vector<idw::ModalSample> samples = bench::ground_truth_samples(out.cell);
     idw::MapSettings gp;
     gp.method = idw::MapMethod::kGaussianProcess;
     out.gp_map = *idw::PostureMap::build(samples, gp);

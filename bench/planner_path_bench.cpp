@@ -21,6 +21,7 @@
 #include <fstream>
 #include <string>
 
+#include "bench/paper_cell_bench.hpp"
 #include "cellsim/paper_cell.hpp"
 #include "idw/posture_map.hpp"
 #include "modal/constants.hpp"
@@ -30,50 +31,11 @@
 namespace {
 
 using namespace redmill;
+using bench::paper_cut;
 
-stability::MillingJob paper_cut() {
-  stability::MillingJob job;
-  job.tool.teeth = 3;
-  job.tool.diameter_m = 6e-3;
-  job.coefficients = {1661.8e6, 1240.8e6};
-  job.cut.milling = stability::MillingKind::kSlot;
-  job.cut.radial_immersion = 1.0;
-  job.cut.spindle_rpm = 5000.0;
-  job.cut.axial_depth_m = 1e-3;
-  job.cut.feed_per_tooth_m = 120e-3 / (5000.0 * 3.0);
-  return job;
-}
-
-// The map: the cell's ground truth at its 15 points x gamma -40..40 by 10 (as planner_bench).
+// The map: the cell's ground truth, IDW (as planner_bench).
 idw::PostureMap ground_truth_map(const cellsim::PaperCell& cell) {
-  std::vector<planner::ClPoint> grid;
-  for (const auto& point : cell.points) {
-    planner::ClPoint p;
-    p.id = point.id;
-    p.position_m = point.position_m;
-    grid.push_back(p);
-  }
-  planner::PlannerInputs inputs;
-  inputs.robot = &cell.robot;
-  inputs.path = grid;
-  planner::GammaSearchOptions kinematics;
-  kinematics.dynamics = false;
-  kinematics.gamma_min_rad = deg_to_rad(-40);
-  kinematics.gamma_max_rad = deg_to_rad(40);
-  kinematics.gamma_step_rad = deg_to_rad(10);
-  const auto sampled = planner::plan_gamma(inputs, kinematics);
-  std::vector<idw::ModalSample> samples;
-  for (const auto& row : sampled->candidates) {
-    for (const auto& c : row) {
-      if (!c.has_q) continue;
-      idw::ModalSample sample;
-      for (int j = 0; j < 6; ++j) sample.q_rad[j] = c.q[j];
-      const auto modes = cellsim::ground_truth_modes(cell, c.q);
-      sample.modes = {modes.x, modes.y};
-      samples.push_back(sample);
-    }
-  }
-  return *idw::PostureMap::build(std::move(samples), idw::MapSettings{});
+  return *idw::PostureMap::build(bench::ground_truth_samples(cell), idw::MapSettings{});
 }
 
 // Zig-zag finishing passes along x over a 300 x 300 mm plate centred on the cell's test area,
