@@ -192,20 +192,68 @@ Expected<PaperCampaign> generate_paper_campaign(const PaperCell& cell,
   return result;
 }
 
-std::string paper_toolpath_csv(const PaperCell& cell) {
+namespace {
+// Slot by slot (x descending as in Table 1), each fed along +y.
+std::vector<TestPoint> slot_order(const PaperCell& cell) {
   std::vector<TestPoint> ordered = cell.points;
-  // Slot by slot (x descending as in Table 1), each fed along +y.
   std::stable_sort(ordered.begin(), ordered.end(), [](const TestPoint& a, const TestPoint& b) {
     if (a.position_m.x() != b.position_m.x()) return a.position_m.x() > b.position_m.x();
     return a.position_m.y() < b.position_m.y();
   });
+  return ordered;
+}
+
+// Table 1 gives the points to 0.1 mm.
+std::string mm(double m) { return format_number(std::round(m * 1e4) / 10.0); }
+}  // namespace
+
+std::string paper_toolpath_csv(const PaperCell& cell) {
   std::string text = "x_mm,y_mm,z_mm,i,j,k\n";
-  // Table 1 gives the points to 0.1 mm.
-  const auto mm = [](double m) { return format_number(std::round(m * 1e4) / 10.0); };
-  for (const auto& p : ordered) {
+  for (const auto& p : slot_order(cell)) {
     text +=
         mm(p.position_m.x()) + ',' + mm(p.position_m.y()) + ',' + mm(p.position_m.z()) + ",0,0,1\n";
   }
+  return text;
+}
+
+std::string paper_toolpath_apt(const PaperCell& cell, double feed_mm_per_min) {
+  const std::vector<TestPoint> ordered = slot_order(cell);
+  std::string text =
+      "$$ SYNTHETIC paper cell (redmill cellsim, docs/paper-cell.md): the slots of Liu et al. "
+      "2024\n"
+      "$$ through the 15 points of Table 1, one slot per x, fed along +y_base. Written by\n"
+      "$$ `redmill campaign generate --apt-out`; only the test points are cut, the moves\n"
+      "$$ between slots are RAPID (kinematics only).\n"
+      "PARTNO/REDMILL PAPER CELL SLOTS\n"
+      "UNITS/MM\n"
+      "MULTAX/ON\n"
+      "FEDRAT/" +
+      format_number(feed_mm_per_min) + ",MMPM\n";
+  const auto goto_line = [](double x_m, double y_m, double z_m) {
+    return "GOTO/" + mm(x_m) + ',' + mm(y_m) + ',' + mm(z_m) + ",0,0,1";
+  };
+  const double clearance_m = kApproachClearanceMm * 1e-3;
+  std::size_t i = 0;
+  int slot = 0;
+  while (i < ordered.size()) {
+    std::size_t end = i;
+    while (end < ordered.size() && ordered[end].position_m.x() == ordered[i].position_m.x()) ++end;
+    const Eigen::Vector3d first = ordered[i].position_m;
+    // One point pitch before the first point (the next point's spacing), else 30 mm.
+    const double pitch_m = end - i > 1 ? ordered[i + 1].position_m.y() - first.y() : 30e-3;
+    const double approach_y_m = first.y() - pitch_m;
+    text += "$$ slot " + std::to_string(++slot) + " at x = " + mm(first.x()) + " mm\n";
+    text += "RAPID\n" + goto_line(first.x(), approach_y_m, first.z() + clearance_m) + "\n";
+    text += "RAPID\n" + goto_line(first.x(), approach_y_m, first.z()) + "\n";
+    for (std::size_t k = i; k < end; ++k) {
+      const Eigen::Vector3d& p = ordered[k].position_m;
+      text += goto_line(p.x(), p.y(), p.z()) + " $$ point " + std::to_string(ordered[k].id) + "\n";
+    }
+    const Eigen::Vector3d& last = ordered[end - 1].position_m;
+    text += "RAPID\n" + goto_line(last.x(), last.y(), last.z() + clearance_m) + "\n";
+    i = end;
+  }
+  text += "END\nFINI\n";
   return text;
 }
 

@@ -74,4 +74,15 @@ Expected<PaperCampaign> generate_paper_campaign(const PaperCell& cell,
 // axis (0, 0, 1), points in slot order (ids 1, 6, 11, 2, 7, 12, ...).
 std::string paper_toolpath_csv(const PaperCell& cell);
 
+// The same slots as APT CLDATA (robot::parse_apt), with their approach and retract moves: per
+// slot (order as paper_toolpath_csv), RAPID above the approach point (one point pitch, 30 mm,
+// before the slot's first point along -y, kApproachClearanceMm above), RAPID down to the approach
+// point, then the cut GOTO through the slot's three test points at FEDRAT `feed_mm_per_min`
+// (MMPM), then RAPID up by the clearance. Only the test points are cutting points: each is reached
+// by a feed move along +y_base. Every GOTO gives the tool axis (0, 0, 1); each test point's line
+// carries its Table 1 id as a `$$ point N` comment.
+inline constexpr double kApproachClearanceMm = 10.0;
+inline constexpr double kPaperFeedMmPerMin = 120.0;  // Table 2: f_z 8 um at 5000 rpm, 3 teeth
+std::string paper_toolpath_apt(const PaperCell& cell, double feed_mm_per_min = kPaperFeedMmPerMin);
+
 }  // namespace redmill::cellsim

@@ -90,7 +90,8 @@ void setup(CLI::App& root) {
       "with known ground truth) bit for bit from a seed");
   struct Args {
     std::uint64_t seed = cellsim::PaperCampaignOptions{}.seed;
-    std::string out, ground_truth, path_out, robot_out;
+    std::string out, ground_truth, path_out, robot_out, apt_out;
+    double apt_feed_mm_per_min = cellsim::kPaperFeedMmPerMin;
     std::vector<int> points;
     double gamma_min_deg = -40.0, gamma_max_deg = 40.0, gamma_step_deg = 10.0;
     int hits = 3, bad_every = 5;
@@ -114,6 +115,13 @@ void setup(CLI::App& root) {
                        "Also write the ground truth (modes per posture, planted bad hits) as JSON");
   generate->add_option("--path-out", a->path_out,
                        "Also write the paper's slot tool path (CSV x_mm,y_mm,z_mm,i,j,k)");
+  generate->add_option("--apt-out", a->apt_out,
+                       "Also write the paper's slots as APT CLDATA: FEDRAT, the test points as "
+                       "cutting GOTOs, RAPID approach and retract moves between slots");
+  generate
+      ->add_option("--apt-feed-mm-per-min", a->apt_feed_mm_per_min,
+                   "FEDRAT of --apt-out [mm/min] (default 120, Table 2's feed)")
+      ->check(finite_in(1e-6, 1e6));
   generate->add_option("--robot-out", a->robot_out, "Also write the cell's robot TOML");
   generate->add_option("--points", a->points, "Table 1 point ids (default: all 15)")
       ->delimiter(',');
@@ -187,6 +195,11 @@ void setup(CLI::App& root) {
     }
     if (!a->path_out.empty()) {
       auto w = write_text_atomically(a->path_out, cellsim::paper_toolpath_csv(cell));
+      if (!w) throw CommandError(w.error().message, 1);
+    }
+    if (!a->apt_out.empty()) {
+      auto w = write_text_atomically(a->apt_out,
+                                     cellsim::paper_toolpath_apt(cell, a->apt_feed_mm_per_min));
       if (!w) throw CommandError(w.error().message, 1);
     }
     if (!a->robot_out.empty()) {
