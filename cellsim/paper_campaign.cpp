@@ -207,6 +207,18 @@ std::vector<TestPoint> slot_order(const PaperCell& cell) {
 std::string mm(double m) { return format_number(std::round(m * 1e4) / 10.0); }
 }  // namespace
 
+PaperCell bundled_paper_cell() {
+  PaperCell cell = paper_cell();
+  cell.dynamics.model = CellModel::kOriented;
+  return cell;
+}
+
+PaperCampaignOptions bundled_campaign_options() {
+  PaperCampaignOptions options;
+  options.triaxial = true;
+  return options;
+}
+
 std::string paper_toolpath_csv(const PaperCell& cell) {
   std::string text = "x_mm,y_mm,z_mm,i,j,k\n";
   for (const auto& p : slot_order(cell)) {

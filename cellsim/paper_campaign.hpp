@@ -64,6 +64,12 @@ struct PaperCampaign {
   std::vector<PlantedBadHit> planted;
 };
 
+// What datasets/paper_cell holds (its README's command): the oriented cell (paper_cell() with
+// CellModel::kOriented) and triaxial hits, every other option at its default. The diagonal cell is
+// paper_cell() with PaperCampaignOptions{} (`campaign generate --cell-model diagonal`).
+PaperCell bundled_paper_cell();
+PaperCampaignOptions bundled_campaign_options();
+
 // Fails (naming the field or the point) on bad options, unreachable postures or cancellation.
 Expected<PaperCampaign> generate_paper_campaign(const PaperCell& cell,
                                                 const PaperCampaignOptions& options,

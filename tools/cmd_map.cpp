@@ -335,7 +335,9 @@ void setup_gamma_plot(CLI::App& map) {
   cmd->add_option("--gamma-min-deg", a->gamma_min_deg, "Smallest gamma")->capture_default_str();
   cmd->add_option("--gamma-max-deg", a->gamma_max_deg, "Largest gamma")->capture_default_str();
   cmd->add_option("--gamma-step-deg", a->gamma_step_deg, "gamma step")->capture_default_str();
-  cmd->add_option("--mode", a->mode, "Mode index (per direction) to plot")->capture_default_str();
+  cmd->add_option("--mode", a->mode,
+                  "Mode index (per direction; an oriented map: of its modes with shapes) to plot")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "CSV to write (standard output when absent)");
   cmd->add_option("--plot", a->plot, "Plot file (.svg or .png, needs gnuplot)");
   add_allow_large_flag(cmd, a->allow_large);
@@ -364,7 +366,12 @@ void setup_gamma_plot(CLI::App& map) {
                   kSecondsPerGammaAt5Samples * scale * range_deg.count()},
                  a->allow_large);
     }
-    if (a->mode < 0 || a->mode >= std::min(map.modes_in(0), map.modes_in(1))) {
+    const bool oriented = map.oriented();
+    if (oriented && (a->mode < 0 || a->mode >= map.modes_in(0))) {
+      throw CommandError("--mode " + std::to_string(a->mode) + ": the map has " +
+                         std::to_string(map.modes_in(0)) + " modes with shapes");
+    }
+    if (!oriented && (a->mode < 0 || a->mode >= std::min(map.modes_in(0), map.modes_in(1)))) {
       throw CommandError("--mode " + std::to_string(a->mode) + ": the map has " +
                          std::to_string(map.modes_in(0)) + " x and " +
                          std::to_string(map.modes_in(1)) + " y modes");
@@ -409,13 +416,22 @@ void setup_gamma_plot(CLI::App& map) {
       csv << format_bool(true);
       for (int j = 0; j < kJoints; ++j) csv << ',' << format_number(best->q[j] / kRadPerDeg);
       for (int d = 0; d < 2; ++d) {
-        const PredictedMode& pm = pred.modes[d][a->mode];
-        csv << ',' << format_number(pm.mode.natural_frequency_hz) << ','
-            << format_number(pm.mode.stiffness_n_per_m) << ','
-            << format_number(gp ? pm.stiffness_std_n_per_m : 0.0);
+        // An oriented map's mode as the base-x (y) driving point sees it: k / u_d^2 (none when
+        // its shape has no such component).
+        const PredictedMode& pm = pred.modes[oriented ? 0 : d][a->mode];
+        const double u = oriented ? pred.shapes[a->mode][d] : 1.0;
         auto& row = plot_rows.back();
-        (d == 0 ? row.kx_n_per_m : row.ky_n_per_m) = pm.mode.stiffness_n_per_m;
-        (d == 0 ? row.kx_std_n_per_m : row.ky_std_n_per_m) = gp ? pm.stiffness_std_n_per_m : 0.0;
+        csv << ',' << format_number(pm.mode.natural_frequency_hz);
+        if (std::abs(u) <= 1e-9) {
+          csv << ",,";
+          row.feasible = false;
+          continue;
+        }
+        const double k = pm.mode.stiffness_n_per_m / (u * u);
+        const double k_std = gp ? pm.stiffness_std_n_per_m / (u * u) : 0.0;
+        csv << ',' << format_number(k) << ',' << format_number(k_std);
+        (d == 0 ? row.kx_n_per_m : row.ky_n_per_m) = k;
+        (d == 0 ? row.kx_std_n_per_m : row.ky_std_n_per_m) = k_std;
       }
       csv << ',' << format_number(pred.nearest_distance_rad / kRadPerDeg) << ','
           << format_bool(pred.far) << '\n';

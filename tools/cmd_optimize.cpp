@@ -5,9 +5,10 @@
 // installed).
 //
 // Without --job it runs the bundled synthetic paper-like example: the paper cell of
-// cellsim/ (ABB IRB 2400 + spindle bracket, the 15 points of Table 1), gamma -45..45 deg,
-// Table 2's cut, and the map of least cross-validation error (map_method = "auto") of the bundled
-// SYNTHETIC campaign datasets/paper_cell/campaign.h5 (gamma -40..40 deg in 10 deg steps),
+// cellsim/ (ABB IRB 2400 + spindle bracket), the slots of datasets/paper_cell/slots.apt through
+// the 15 points of Table 1 (RAPID between slots), gamma -45..45 deg, Table 2's cut, and the map
+// of least cross-validation error (map_method = "auto") of the bundled SYNTHETIC oriented
+// triaxial campaign datasets/paper_cell/campaign.h5 (gamma -40..40 deg in 10 deg steps),
 // processed on the fly.
 // summary.json "map_source" says which map was used.
 #include <fmt/format.h>
@@ -53,10 +54,14 @@ OptimizePlotInputs plot_inputs(const OptimizeRun& run, const planner::GammaPlan&
   in.lobes = job.cut.lobes;
   in.lobes.threads = job.options.threads;
   in.sdm = job.options.sdm;
-  // The lobes of the first point, in its cutting frame.
-  if (run.map && !plan.path.empty() && plan.path.front().cutting()) {
-    in.modes = planner::in_cutting_frame(planner::modes_from_map(*run.map),
-                                         planner::cutting_frame(run.job.robot, plan.path.front()));
+  // The lobes of the first cutting point, in its cutting frame.
+  std::size_t first_cut = 0;
+  while (first_cut < plan.path.size() && !plan.path[first_cut].cutting()) ++first_cut;
+  if (run.map && first_cut < plan.path.size()) {
+    in.lobe_point = first_cut;
+    in.modes =
+        planner::in_cutting_frame(planner::modes_from_map(*run.map),
+                                  planner::cutting_frame(run.job.robot, plan.path[first_cut]));
   }
   return in;
 }

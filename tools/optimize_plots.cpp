@@ -129,14 +129,17 @@ void stiffness_plot(const fs::path& folder, const OptimizePlotInputs& in) {
   draw_plot("optimize", plot);
 }
 
-// Lobes of the first point at the chosen gamma beside gamma = 0.
+// Lobes of the first cutting point at the chosen gamma beside gamma = 0.
 void lobes_plot(const fs::path& folder, const OptimizePlotInputs& in,
                 const ProgressCallback& progress) {
   const auto& plan = *in.plan;
-  if (!in.modes || !plan.success || plan.points.empty() || plan.points[0].gamma_zero < 0) return;
-  const auto& point = plan.points[0];
-  const auto& chosen = plan.candidates[0][point.chosen];
-  const auto& zero = plan.candidates[0][point.gamma_zero];
+  const std::size_t at = in.lobe_point;
+  if (!in.modes || !plan.success || at >= plan.points.size() || plan.points[at].gamma_zero < 0) {
+    return;
+  }
+  const auto& point = plan.points[at];
+  const auto& chosen = plan.candidates[at][point.chosen];
+  const auto& zero = plan.candidates[at][point.gamma_zero];
   if (!zero.has_q) return;
   std::vector<stability::LobeResult> results;
   for (const auto* c : {&chosen, &zero}) {
@@ -188,7 +191,7 @@ void lobes_plot(const fs::path& folder, const OptimizePlotInputs& in,
       "plot data_file index 0 using 1:2 with lines lt 1 title 'γ = {} deg (chosen)', "
       "data_file index 1 using 1:2 with lines lt 2 title 'γ = 0 deg', "
       "data_file index 2 using 1:2 with points pt 7 ps 1.5 lc rgb 'black' title 'cut'\n",
-      in.point_ids[0], 1.15 * depth_hi_mm, format_number(deg(chosen.gamma_rad)));
+      in.point_ids[at], 1.15 * depth_hi_mm, format_number(deg(chosen.gamma_rad)));
   draw_plot("optimize", plot);
 }
 

@@ -121,15 +121,10 @@ OptimizeRun bundled_optimize_example(const std::string& map_override) {
   cut.cut.axial_depth_m = 1e-3;
   cut.cut.feed_per_tooth_m = 120e-3 / (5000.0 * 3.0);
   job.has_cut = true;
-  for (const auto& point : cell.points) {
-    planner::ClPoint cl;
-    cl.id = point.id;
-    cl.position_m = point.position_m;
-    cl.axis = Eigen::Vector3d::UnitZ();
-    // Each test point is a slot along base x, the paper's feed direction (x = feed).
-    cl.feed_direction = Eigen::Vector3d::UnitX();
-    job.path.push_back(cl);
-  }
+  // The path: the paper's slots as APT CLDATA (datasets/paper_cell/slots.apt), fed along +y_base
+  // through the 15 test points at FEDRAT 120 mm/min, RAPID between slots (kinematics only).
+  job.path = unwrap(
+      planner::read_cl_points(find_dataset(std::filesystem::path("paper_cell") / "slots.apt")));
   job.options.gamma_min_rad = cell.gamma_min_rad;
   job.options.gamma_max_rad = cell.gamma_max_rad;
   job.options.gamma_step_rad = rad(5.0);
@@ -144,9 +139,9 @@ OptimizeRun bundled_optimize_example(const std::string& map_override) {
     job.map_file = map_override;
   }
   run.sources.job =
-      "bundled SYNTHETIC paper cell (IRB 2400 + spindle bracket, 15 points of Table 1, map chosen "
-      "by cross-validation from the bundled campaign datasets/paper_cell/campaign.h5 processed on "
-      "the fly)";
+      "bundled SYNTHETIC paper cell (IRB 2400 + spindle bracket, the slots of datasets/paper_cell/"
+      "slots.apt through the 15 points of Table 1, map chosen by cross-validation from the bundled "
+      "oriented campaign datasets/paper_cell/campaign.h5 processed on the fly)";
   load_map(run);
   return run;
 }

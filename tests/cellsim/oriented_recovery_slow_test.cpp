@@ -10,6 +10,8 @@
 #include "cellsim/paper_campaign.hpp"
 #include "fitting/campaign_processing.hpp"
 #include "idw/posture_map.hpp"
+#include "modal/campaign_io.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace redmill::cellsim {
 namespace {
@@ -88,6 +90,40 @@ TEST(OrientedCampaignRecovery, PolyReferenceModesWithShapesRecoverEveryPosturesT
   ASSERT_TRUE(map) << map.error().message;
   EXPECT_TRUE(map->oriented());
   for (const auto& line : map->tracking_ambiguities()) ADD_FAILURE() << line;
+}
+
+// The must-show of the bundled campaign (datasets/paper_cell, the oriented triaxial cell): every
+// one of its 135 postures processed as `campaign process` does recovers the cell's truth,
+// computed here from cellsim at the posture's stored joint angles.
+TEST(OrientedCampaignRecovery, BundledCampaignRecoversEveryPosturesTruth) {
+  auto read = read_campaign(testing::datasets_dir() / "paper_cell" / "campaign.h5");
+  ASSERT_TRUE(read) << read.error().message;
+  Campaign& c = *read;
+  ASSERT_EQ(c.postures.size(), 135u);
+  auto processed = fitting::process_campaign(c);
+  ASSERT_TRUE(processed) << processed.error().message;
+  EXPECT_TRUE(processed->ok());
+  ASSERT_EQ(c.oriented_modes.size(), c.postures.size())
+      << (processed->shape_failures.empty() ? std::string()
+                                            : processed->shape_failures.front().summary.message);
+  const PaperCell cell = bundled_paper_cell();
+  Worst worst;
+  for (std::size_t p = 0; p < c.postures.size(); ++p) {
+    ASSERT_EQ(c.oriented_modes[p].posture_index, static_cast<int>(p));
+    robot::JointVector q;
+    for (int j = 0; j < 6; ++j) q[j] = c.postures[p].q_rad[j];
+    compare(oriented_ground_truth_modes(cell, q), c.oriented_modes[p].modes, static_cast<int>(p),
+            worst);
+  }
+  std::printf(
+      "bundled campaign, %zu postures: worst f %.4f %%, zeta %.3f %%, k %.3f %%, shape MAC "
+      "%.6f; %d hits rejected, %.1f s\n",
+      c.postures.size(), 100.0 * worst.f, 100.0 * worst.zeta, 100.0 * worst.k, worst.mac,
+      processed->frfs.hits_rejected, processed->seconds);
+  EXPECT_LT(worst.f, 0.005);
+  EXPECT_LT(worst.zeta, 0.10);
+  EXPECT_LT(worst.k, 0.05);
+  EXPECT_GT(worst.mac, 0.99);
 }
 
 }  // namespace

@@ -14,8 +14,9 @@ TEST(PaperCampaignRegeneration, SeedReproducesTheShippedFileExactly) {
   const auto shipped_path = testing::datasets_dir() / "paper_cell" / "campaign.h5";
   const auto shipped = read_campaign(shipped_path);
   ASSERT_TRUE(shipped.has_value()) << shipped.error().message;
-  // The README's command: redmill campaign generate --seed 2024 (all defaults).
-  const auto generated = generate_paper_campaign(paper_cell(), PaperCampaignOptions{});
+  // The README's command: redmill campaign generate --seed 2024 --cell-model oriented --triaxial
+  // (all other options at their defaults).
+  const auto generated = generate_paper_campaign(bundled_paper_cell(), bundled_campaign_options());
   ASSERT_TRUE(generated.has_value()) << generated.error().message;
   testing::TemporaryFolder folder;
   ASSERT_TRUE(write_campaign(folder / "regenerated.h5", generated->campaign).has_value());
@@ -41,6 +42,7 @@ TEST(PaperCampaignRegeneration, SeedReproducesTheShippedFileExactly) {
     ASSERT_EQ(x.posture_index, y.posture_index) << k;
     ASSERT_EQ(x.hit_index, y.hit_index) << k;
     ASSERT_EQ(x.excitation_direction, y.excitation_direction) << k;
+    ASSERT_EQ(x.response_direction, y.response_direction) << k;
     ASSERT_EQ(x.force_step, y.force_step) << k;
     ASSERT_EQ(x.response_step, y.response_step) << k;
     ASSERT_EQ(x.force, y.force) << "record " << k;
@@ -55,6 +57,18 @@ TEST(PaperCampaignRegeneration, SeedReproducesTheShippedFileExactly) {
       EXPECT_EQ(a.ground_truth[s].modes[m].natural_frequency_hz,
                 b.ground_truth[s].modes[m].natural_frequency_hz);
       EXPECT_EQ(a.ground_truth[s].modes[m].residue, b.ground_truth[s].modes[m].residue);
+    }
+  }
+  ASSERT_EQ(a.oriented_ground_truth.size(), b.oriented_ground_truth.size());
+  ASSERT_EQ(a.oriented_ground_truth.size(), a.postures.size());
+  for (std::size_t s = 0; s < a.oriented_ground_truth.size(); ++s) {
+    const auto& x = a.oriented_ground_truth[s].modes;
+    const auto& y = b.oriented_ground_truth[s].modes;
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t m = 0; m < x.size(); ++m) {
+      EXPECT_EQ(x[m].mode.stiffness_n_per_m, y[m].mode.stiffness_n_per_m);
+      EXPECT_EQ(x[m].mode.natural_frequency_hz, y[m].mode.natural_frequency_hz);
+      EXPECT_EQ(x[m].shape, y[m].shape);
     }
   }
 }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +13,7 @@
 #include "modal/campaign_io.hpp"
 #include "modal/constants.hpp"
 #include "modal/frf_estimation.hpp"
+#include "robot/cl_path.hpp"
 #include "robot/robot_io.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -147,35 +150,58 @@ TEST(PaperCampaign, BadOptionsAreNamed) {
   EXPECT_NE(bad_gamma.error().message.find("gamma"), std::string::npos);
 }
 
-// The shipped file: SYNTHETIC, under 5 MB, int16 counts, every posture of the default campaign,
-// ground truth equal to the cell model at the stored joint angles.
+// The shipped file: SYNTHETIC, under 6 MB, int16 counts, every posture of the default grid with
+// triaxial hits, ground truth equal to the ORIENTED cell model at the stored joint angles (the
+// shapes, and the driving points' view of them per direction).
 TEST(PaperCampaign, ShippedCampaignIsTheDocumentedSyntheticCampaign) {
   ASSERT_TRUE(std::filesystem::exists(shipped())) << shipped();
-  EXPECT_LT(std::filesystem::file_size(shipped()), 5u * 1000u * 1000u);
+  EXPECT_LT(std::filesystem::file_size(shipped()), 6u * 1000u * 1000u);
   const auto read = read_campaign(shipped());
   ASSERT_TRUE(read.has_value()) << read.error().message;
   const Campaign& c = *read;
   EXPECT_TRUE(c.info.synthetic);
   EXPECT_NE(c.info.title.find("SYNTHETIC"), std::string::npos);
   EXPECT_EQ(c.postures.size(), 15u * 9u);
+  // 3 good hits per posture and direction, 54 planted bad ones, 3 channels each.
+  EXPECT_EQ(c.records.size(), 3u * (2u * 3u * 135u + 54u));
   EXPECT_EQ(c.ground_truth.size(), 2 * c.postures.size());
-  const PaperCell cell = paper_cell();
+  ASSERT_EQ(c.oriented_ground_truth.size(), c.postures.size());
+  const PaperCell cell = bundled_paper_cell();
+  ASSERT_EQ(cell.dynamics.model, CellModel::kOriented);
+  double smallest_angle_deg = 90.0, largest_angle_deg = 0.0;
   for (std::size_t i = 0; i < c.postures.size(); ++i) {
     EXPECT_NEAR(c.postures[i].gamma_rad, (-40.0 + 10.0 * static_cast<double>(i % 9)) * kRadPerDeg,
                 1e-12);
     robot::JointVector q;
     for (int j = 0; j < 6; ++j) q[j] = c.postures[i].q_rad[j];
-    const auto truth = ground_truth_modes(cell, q);
-    for (int d = 0; d < 2; ++d) {
-      const auto& stored = c.ground_truth[2 * i + d].modes;
-      const auto& model = d == 0 ? truth.x : truth.y;
-      ASSERT_EQ(stored.size(), model.size());
-      for (std::size_t m = 0; m < stored.size(); ++m) {
-        EXPECT_NEAR(stored[m].stiffness_n_per_m / model[m].stiffness_n_per_m, 1.0, 1e-9);
-        EXPECT_NEAR(stored[m].natural_frequency_hz / model[m].natural_frequency_hz, 1.0, 1e-9);
+    const auto truth = oriented_ground_truth_modes(cell, q);
+    const auto& stored = c.oriented_ground_truth[i].modes;
+    ASSERT_EQ(stored.size(), truth.size());
+    ASSERT_EQ(truth.size(), 4u);  // two wrist modes, two spindle modes
+    for (std::size_t m = 0; m < stored.size(); ++m) {
+      EXPECT_NEAR(stored[m].mode.stiffness_n_per_m / truth[m].mode.stiffness_n_per_m, 1.0, 1e-9);
+      EXPECT_NEAR(stored[m].mode.natural_frequency_hz / truth[m].mode.natural_frequency_hz, 1.0,
+                  1e-9);
+      EXPECT_LT((stored[m].shape - truth[m].shape).norm(), 1e-9);
+    }
+    // The wrist modes are coupled: their axes are not the base axes.
+    const double angle_deg =
+        std::atan2(std::abs(truth[0].shape.y()), std::abs(truth[0].shape.x())) / kRadPerDeg;
+    const double off_axis_deg = std::min(angle_deg, 90.0 - angle_deg);
+    smallest_angle_deg = std::min(smallest_angle_deg, off_axis_deg);
+    largest_angle_deg = std::max(largest_angle_deg, off_axis_deg);
+    for (Direction d : {Direction::kX, Direction::kY}) {
+      const auto seen = driving_point_modes(truth, d);
+      const auto& per_direction = c.ground_truth[2 * i + (d == Direction::kX ? 0 : 1)].modes;
+      ASSERT_EQ(per_direction.size(), seen.size());
+      for (std::size_t m = 0; m < seen.size(); ++m) {
+        EXPECT_NEAR(per_direction[m].stiffness_n_per_m / seen[m].stiffness_n_per_m, 1.0, 1e-9);
       }
     }
   }
+  EXPECT_GT(largest_angle_deg, 10.0) << "the principal axes never leave the base axes";
+  std::printf("wrist mode axis off the base axes: %.1f .. %.1f deg\n", smallest_angle_deg,
+              largest_angle_deg);
   for (const auto& r : c.records) {
     ASSERT_EQ(r.force_unit, ChannelUnit::kVolt);
     ASSERT_GT(r.force_step, 0.0);
@@ -197,9 +223,55 @@ TEST(PaperCampaign, ShippedToolPathAndRobotFilesAreTheGeneratorsOutput) {
   const auto folder = testing::datasets_dir() / "paper_cell";
   EXPECT_EQ(slurp(folder / "slots.csv"), paper_toolpath_csv(cell));
   EXPECT_EQ(slurp(folder / "robot.toml"), robot_toml(cell));
+  EXPECT_EQ(slurp(folder / "slots.apt"), paper_toolpath_apt(cell));
   const std::string csv = paper_toolpath_csv(cell);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "x_mm,y_mm,z_mm,i,j,k");
   EXPECT_NE(csv.find("935,-95,121.2,0,0,1\n935,-65,121.2,0,0,1\n"), std::string::npos);
+}
+
+// The APT path: the CSV's 15 slot points, each a cutting GOTO reached by a feed move along
+// +y_base at the FEDRAT given; every other point is a RAPID move (approach, retract), reachable on
+// the cell's branch over the whole gamma range like the test points.
+TEST(PaperCampaign, AptPathCutsOnlyTheSlotsAtItsFeedWithRapidMovesBetween) {
+  const PaperCell cell = paper_cell();
+  const auto csv = robot::parse_cl_csv(paper_toolpath_csv(cell), "slots.csv");
+  const std::string apt_text = paper_toolpath_apt(cell, 90.0);
+  auto apt = robot::parse_apt(apt_text, "slots.apt");
+  ASSERT_TRUE(csv && apt) << (csv ? apt.error().message : csv.error().message);
+  ASSERT_TRUE(robot::assign_feed_directions(apt->points, "slots.apt").has_value());
+  std::vector<robot::ClPoint> cutting;
+  std::istringstream lines(apt_text);
+  std::vector<std::string> line_text(1);
+  for (std::string l; std::getline(lines, l);) line_text.push_back(l);
+  std::vector<double> gammas;
+  for (double g = -45.0; g <= 45.0 + 1e-9; g += 5.0) gammas.push_back(g * kRadPerDeg);
+  for (const auto& p : apt->points) {
+    if (p.cutting()) {
+      cutting.push_back(p);
+      EXPECT_NEAR(p.feed_m_per_s, 90e-3 / 60.0, 1e-15);
+      EXPECT_LT((p.feed_direction - Eigen::Vector3d::UnitY()).norm(), 1e-12) << "line " << p.line;
+    } else {
+      EXPECT_TRUE(p.feed_direction.isZero(0.0));
+      TestPoint move{0, p.position_m};
+      const auto branch = joint_path(cell, move, gammas);
+      EXPECT_TRUE(branch.has_value()) << "line " << p.line << ": " << branch.error().message;
+    }
+    EXPECT_EQ(p.axis, Eigen::Vector3d::UnitZ());
+  }
+  ASSERT_EQ(cutting.size(), csv->points.size());
+  EXPECT_EQ(apt->points.size(), 2 * csv->points.size());  // 3 RAPID moves per slot of 3 points
+  for (std::size_t i = 0; i < cutting.size(); ++i) {
+    EXPECT_LT((cutting[i].position_m - csv->points[i].position_m).norm(), 1e-12) << i;
+    // The line names the test point of Table 1 it cuts through.
+    const auto at = std::find_if(cell.points.begin(), cell.points.end(), [&](const TestPoint& t) {
+      return (t.position_m - cutting[i].position_m).norm() < 1e-9;
+    });
+    ASSERT_NE(at, cell.points.end());
+    EXPECT_NE(line_text[cutting[i].line].find("$$ point " + std::to_string(at->id)),
+              std::string::npos)
+        << line_text[cutting[i].line];
+  }
+  EXPECT_NE(apt_text.find("FEDRAT/90,MMPM\n"), std::string::npos);
 }
 
 }  // namespace

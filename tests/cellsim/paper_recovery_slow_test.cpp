@@ -1,5 +1,7 @@
-// Processing the shipped SYNTHETIC campaign (records -> FRFs -> modes) recovers its ground truth
-// and rejects exactly the planted bad hits.
+// Processing the DIAGONAL SYNTHETIC campaign (`campaign generate --cell-model diagonal`, the
+// recipe's one mode per direction; the bundled datasets/paper_cell is the oriented cell, see
+// oriented_recovery_slow_test.cpp) records -> FRFs -> modes recovers its ground truth per
+// direction and rejects exactly the planted bad hits. Generated here, written and read back.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,10 +19,13 @@ namespace redmill::cellsim {
 namespace {
 
 TEST(PaperCampaignRecovery, ProcessingRecoversGroundTruthAndRejectsExactlyThePlantedHits) {
-  const auto campaign = read_campaign(testing::datasets_dir() / "paper_cell" / "campaign.h5");
-  ASSERT_TRUE(campaign.has_value()) << campaign.error().message;
   const auto generated = generate_paper_campaign(paper_cell(), PaperCampaignOptions{});
-  ASSERT_TRUE(generated.has_value());
+  ASSERT_TRUE(generated.has_value()) << generated.error().message;
+  ASSERT_EQ(paper_cell().dynamics.model, CellModel::kDiagonal);
+  testing::TemporaryFolder folder;
+  ASSERT_TRUE(write_campaign(folder / "diagonal.h5", generated->campaign).has_value());
+  const auto campaign = read_campaign(folder / "diagonal.h5");
+  ASSERT_TRUE(campaign.has_value()) << campaign.error().message;
   std::set<std::size_t> planted;
   for (const auto& b : generated->planted) planted.insert(b.record_index);
 

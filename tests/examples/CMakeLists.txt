@@ -17,11 +17,11 @@ if(NOT redmill_h5py_python)
                  "read_campaign.py is not tested")
   return()
 endif()
-# The bundled campaign: 135 postures, 864 records; good hits peak at 150 N +-20 % (the planted
+# The bundled campaign: 135 postures, 2592 records (864 hits x 3 channels); good hits peak at 150 N +-20 % (the planted
 # overloads clip at the rail, 307 N), so the median peak force is near 150 N only when counts,
 # steps and sensitivities are all applied (counts alone: ~20 000; volts: ~0.012).
 add_test(NAME examples.read_campaign_py
          COMMAND ${redmill_h5py_python} ${PROJECT_SOURCE_DIR}/examples/read_campaign.py
                  ${PROJECT_SOURCE_DIR}/datasets/paper_cell/campaign.h5)
 set_tests_properties(examples.read_campaign_py PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "postures 135 records 864 median_peak_force_n 1[3-6][0-9]\\.[0-9]")
+  PASS_REGULAR_EXPRESSION "postures 135 records 2592 median_peak_force_n 1[3-6][0-9]\\.[0-9]")

@@ -216,6 +216,8 @@ TEST(PostureMapSource, ProcessedCampaignIsUsedAsProcessed) {
   ASSERT_TRUE(campaign) << campaign.error().message;
   ASSERT_FALSE(campaign->records.empty());
   campaign->modes = campaign->ground_truth;  // as if identified exactly
+  // With shapes too, when the campaign has them (the bundled oriented cell): a map of shapes.
+  campaign->oriented_modes = campaign->oriented_ground_truth;
   campaign->modes_processing = "estimator H1, test options";
   TemporaryFolder folder;
   ASSERT_TRUE(write_campaign(folder / "processed.h5", *campaign));

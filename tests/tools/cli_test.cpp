@@ -616,33 +616,51 @@ TEST(Cli, DriOfTheExampleJob) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Builds the paper-cell map once (from the stored ground truth: fast) for the map and optimize
-// tests.
+// Builds the paper-cell maps once (from the stored ground truth: fast) for the map and optimize
+// tests: MAP.h5 of the DIAGONAL cell (one mode per direction: a prediction is a MODES.json),
+// generated here as `campaign generate --cell-model diagonal`, and ORIENTED.h5 of the bundled
+// campaign (the oriented cell: modes with shapes).
 class CliMap : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new TemporaryFolder;
+    generate_ = new CliRun(redmill(
+        folder_->path(), {"campaign", "generate", "--seed", "2024", "--cell-model", "diagonal",
+                          "--out", "DIAGONAL.h5", "--ground-truth", "DIAGONAL.json"}));
     build_ = new CliRun(
-        redmill(folder_->path(), {"map", "build", "--campaign", ds("paper_cell/campaign.h5"),
-                                  "--out", "MAP.h5", "--use-ground-truth", "--method", "idw"}));
+        generate_->exit_code != 0
+            ? *generate_
+            : redmill(folder_->path(), {"map", "build", "--campaign", "DIAGONAL.h5", "--out",
+                                        "MAP.h5", "--use-ground-truth", "--method", "idw"}));
+    oriented_build_ = new CliRun(redmill(
+        folder_->path(), {"map", "build", "--campaign", ds("paper_cell/campaign.h5"), "--out",
+                          "ORIENTED.h5", "--use-ground-truth", "--method", "idw"}));
   }
   static void TearDownTestSuite() {
+    delete oriented_build_;
     delete build_;
+    delete generate_;
     delete folder_;
   }
   static fs::path map_path() { return folder_->path() / "MAP.h5"; }
+  static fs::path oriented_map_path() { return folder_->path() / "ORIENTED.h5"; }
   static TemporaryFolder* folder_;
+  static CliRun* generate_;
   static CliRun* build_;
+  static CliRun* oriented_build_;
 };
 TemporaryFolder* CliMap::folder_ = nullptr;
+CliRun* CliMap::generate_ = nullptr;
 CliRun* CliMap::build_ = nullptr;
+CliRun* CliMap::oriented_build_ = nullptr;
 
 TEST_F(CliMap, BuildPredictAtASampleGivesItsGroundTruth) {
   ASSERT_EQ(build_->exit_code, 0) << describe(*build_);
   ASSERT_TRUE(fs::exists(map_path()));
   expect_no_temporaries(folder_->path());
 
-  const json truth = parse_json(slurp(datasets_dir() / "paper_cell/ground_truth.json"));
+  const json truth = parse_json(slurp(folder_->path() / "DIAGONAL.json"));
+  ASSERT_EQ(truth.at("cell_model").get<std::string>(), "diagonal");
   ASSERT_TRUE(truth.contains("postures")) << "ground_truth.json has no postures";
   const json& sample = truth.at("postures").at(7);
   std::string q_text;
@@ -809,6 +827,7 @@ TEST_F(CliMap, OptimizeReadsTheDriTable) {
 // commands once chose differently.
 TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
   ASSERT_EQ(build_->exit_code, 0) << describe(*build_);
+  ASSERT_EQ(oriented_build_->exit_code, 0) << describe(*oriented_build_);
   TemporaryFolder tmp;
   const std::string robot = ds("paper_cell/robot.toml");
   const std::vector<std::string> grid{"--gamma-min-deg",  "-40", "--gamma-max-deg", "40",
@@ -823,8 +842,8 @@ TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
   ASSERT_EQ(kin.exit_code, 0) << describe(kin);
   const CliRun map = redmill(
       tmp.path(),
-      with_grid({"map", "gamma-plot", "--map", map_path().string(), "--robot", robot, "--point-mm",
-                 "935.0,-95.0,121.2", "--axis", "0,0,1", "--out", "map.csv"}));
+      with_grid({"map", "gamma-plot", "--map", oriented_map_path().string(), "--robot", robot,
+                 "--point-mm", "935.0,-95.0,121.2", "--axis", "0,0,1", "--out", "map.csv"}));
   ASSERT_EQ(map.exit_code, 0) << describe(map);
   write_file(tmp / "path.csv", "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n");
   std::string job = kExampleJob;
@@ -870,6 +889,53 @@ TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
     // The branch nearest all-zero joints at gamma = 0: joint 6 near 0, not its 360 deg twin.
     EXPECT_LT(std::abs(from_kin[i].second[5]), 180.0) << "gamma " << gamma;
   }
+}
+
+// `map gamma-plot` on an oriented map (the bundled campaign's truth, IDW: exact at the samples):
+// at Table 1's point 1 and the sampled gammas, each mode as the base-x and base-y driving points
+// see it, k / u_d^2, with the truth's own f, k and shape (ground_truth.json).
+TEST_F(CliMap, OrientedMapGammaPlotGivesEachModeAsTheDrivingPointsSeeIt) {
+  ASSERT_EQ(oriented_build_->exit_code, 0) << describe(*oriented_build_);
+  const json truth = parse_json(slurp(datasets_dir() / "paper_cell/ground_truth.json"));
+  ASSERT_EQ(truth.at("cell_model").get<std::string>(), "oriented");
+  TemporaryFolder tmp;
+  for (int mode = 0; mode < 2; ++mode) {
+    const std::string csv = "mode" + std::to_string(mode) + ".csv";
+    const CliRun r =
+        redmill(tmp.path(), {"map", "gamma-plot", "--map", oriented_map_path().string(), "--robot",
+                             ds("paper_cell/robot.toml"), "--point-mm", "935,-95,121.2",
+                             "--gamma-min-deg", "-40", "--gamma-max-deg", "40", "--gamma-step-deg",
+                             "10", "--mode", std::to_string(mode), "--out", csv});
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    const auto rows = csv_rows(slurp(tmp / csv));
+    ASSERT_EQ(rows.size(), 10u);
+    ASSERT_EQ(rows[0][8], "fx_hz");
+    int compared = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const double gamma = std::stod(rows[i][0]);
+      for (const auto& posture : truth.at("postures")) {
+        if (posture.at("point_id").get<int>() != 1 ||
+            std::abs(posture.at("gamma_deg").get<double>() - gamma) > 1e-9) {
+          continue;
+        }
+        const json& m = posture.at("oriented_modes").at(mode);
+        const double k = m.at("stiffness_n_per_m").get<double>();
+        const double ux = m.at("shape").at(0).get<double>();
+        const double uy = m.at("shape").at(1).get<double>();
+        EXPECT_NEAR(std::stod(rows[i][8]) / m.at("f_hz").get<double>(), 1.0, 1e-6);
+        EXPECT_NEAR(std::stod(rows[i][9]) / (k / (ux * ux)), 1.0, 1e-6) << "gamma " << gamma;
+        EXPECT_NEAR(std::stod(rows[i][12]) / (k / (uy * uy)), 1.0, 1e-6) << "gamma " << gamma;
+        ++compared;
+      }
+    }
+    EXPECT_EQ(compared, 9) << "mode " << mode;
+  }
+  const CliRun beyond = redmill(
+      tmp.path(), {"map", "gamma-plot", "--map", oriented_map_path().string(), "--robot",
+                   ds("paper_cell/robot.toml"), "--point-mm", "935,-95,121.2", "--mode", "4"});
+  EXPECT_EQ(beyond.exit_code, 2) << describe(beyond);
+  EXPECT_NE(beyond.err.find("--mode 4: the map has 4 modes with shapes"), std::string::npos)
+      << beyond.err;
 }
 
 }  // namespace
