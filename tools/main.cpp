@@ -63,7 +63,5 @@ int main(int argc, char** argv) {
   const auto refused = redmill::cli::ranks::start(argc, argv);
   const auto [local_code, local_message] =
       refused ? std::pair<int, std::string>{2, *refused} : run_command(argc, argv);
-  const auto [exit_code, message] = redmill::cli::ranks::finish(local_code, local_message);
-  if (!message.empty()) std::cerr << "redmill: " << message << '\n';
-  return exit_code;
+  return redmill::cli::ranks::finish(local_code, local_message);
 }

@@ -135,11 +135,15 @@ void check_point(const std::exception_ptr& local) {
   throw CommandError(agreed.message, agreed.exit_code);
 }
 
-std::pair<int, std::string> finish(int exit_code, const std::string& message) {
+int finish(int exit_code, const std::string& message) {
   const Outcome agreed = agree({exit_code, message});
+  if (!agreed.message.empty()) {
+    std::fprintf(stderr, "redmill: %s\n", agreed.message.c_str());
+    std::fflush(stderr);
+  }
   backend::end();
   the_group = nullptr;
-  return {agreed.exit_code, agreed.message};
+  return agreed.exit_code;
 }
 
 }  // namespace redmill::cli::ranks

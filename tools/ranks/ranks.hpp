@@ -49,8 +49,10 @@ auto agreed(F&& work) -> decltype(work()) {
 }
 
 // The end of a run, collective: every rank passes its exit code and error message; every rank
-// gets the same exit code (rank 0's when it failed, else the lowest failing rank's) and the
-// message rank 0 prints. MPI ends here.
-std::pair<int, std::string> finish(int exit_code, const std::string& message);
+// returns the same exit code (rank 0's when it failed, else the lowest failing rank's), and the
+// agreed message is printed ("redmill: ...", one line on stderr; only rank 0's stderr is open)
+// before MPI ends here. Printing before MPI_Finalize matters: once a rank has finalized and
+// exited non-zero, the launcher may kill rank 0 before a later print.
+int finish(int exit_code, const std::string& message);
 
 }  // namespace redmill::cli::ranks
