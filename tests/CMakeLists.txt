@@ -1,5 +1,5 @@
-# Shared helpers for every suite (temporary folders, dataset paths).
-add_library(redmill_test_support STATIC support/test_support.cpp)
+# Shared helpers for every suite (temporary folders, dataset paths, the process runner).
+add_library(redmill_test_support STATIC support/test_support.cpp support/program_run.cpp)
 target_include_directories(redmill_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(redmill_test_support PUBLIC redmill::modal GTest::gtest)
 target_compile_definitions(redmill_test_support PRIVATE

@@ -44,7 +44,7 @@ rpm_points = 1000000
 revolutions = 5000
 )";
 
-void expect_capped(const Outcome& r, const std::string& named, const std::string& limit) {
+void expect_capped(const ProgramRun& r, const std::string& named, const std::string& limit) {
   EXPECT_EQ(r.signal, 0) << describe(r);
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_TRUE(is_one_line_naming(r.err, named)) << describe(r);
@@ -56,7 +56,8 @@ void expect_capped(const Outcome& r, const std::string& named, const std::string
 TEST(BoundedWork, SizesBeyondTheirCapStopBeforeStartingWithTheEstimatedCost) {
   TemporaryFolder dir;
   write_text(dir / "job.toml", kLobesJob);
-  const Outcome lobes = run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
+  const ProgramRun lobes =
+      run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
   expect_capped(lobes, "job.toml: lobes.rpm_points = 1 000 000", "20 000");
   // 1e6 speeds at 11 ms each: about 3 h.
   EXPECT_NE(lobes.err.find("about 3 h"), std::string::npos) << describe(lobes);
@@ -89,11 +90,11 @@ TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
   };
   expect_capped(run_redmill(dir.path(), with(gp, {"1000000"})), "--gp-restarts = 1 000 000", "50");
   EXPECT_FALSE(fs::exists(dir / "gp.h5"));
-  const Outcome allowed = run_redmill(dir.path(), with(gp, {"60", "--allow-large"}));
+  const ProgramRun allowed = run_redmill(dir.path(), with(gp, {"60", "--allow-large"}));
   EXPECT_EQ(allowed.exit_code, 0) << describe(allowed);
   EXPECT_TRUE(fs::exists(dir / "gp.h5"));
 
-  const Outcome fine = run_redmill(
+  const ProgramRun fine = run_redmill(
       dir.path(), {"map", "gamma-plot", "--map", "gp.h5", "--robot",
                    (redmill::testing::datasets_dir() / "paper_cell" / "robot.toml").string(),
                    "--point-mm", "935,-95,121.2", "--gamma-step-deg", "1e-4", "--out", "g.csv"});
@@ -118,7 +119,8 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   const std::string cut = two_modes.substr(0, two_modes.find("[lobes]"));
   write_text(dir / "dense.toml", cut + "[sdm]\nsteps = 3000\nsolver = \"dense\"\n");
   for (const std::string command : {"stability", "dri"}) {
-    const Outcome r = run_redmill(dir.path(), {command, "--job", "dense.toml", "--out", "r.json"});
+    const ProgramRun r =
+        run_redmill(dir.path(), {command, "--job", "dense.toml", "--out", "r.json"});
     expect_capped(r, "dense.toml: sdm.steps (dense solver) = 3 000", "300");
     // 1e-9 s x 3000^4: about 22 h.
     EXPECT_NE(r.err.find("about 2"), std::string::npos) << describe(r);
@@ -132,14 +134,15 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   }
   write_text(dir / "high.toml",
              high + "[lobes]\nrpm_min = 1000\nrpm_max = 16000\nrpm_points = 400\n");
-  const Outcome lobes = run_redmill(dir.path(), {"lobes", "--job", "high.toml", "--out", "l.csv"});
+  const ProgramRun lobes =
+      run_redmill(dir.path(), {"lobes", "--job", "high.toml", "--out", "l.csv"});
   expect_capped(lobes,
                 "high.toml: sdm steps (automatic, for the 50000 Hz mode at lobes.rpm_min = 1000) "
                 "= 20 000",
                 "2 000");
   EXPECT_FALSE(fs::exists(dir / "l.csv"));
   // One solve at the same automatic steps is quick: it runs.
-  const Outcome one = run_redmill(dir.path(), {"stability", "--job", "high.toml"});
+  const ProgramRun one = run_redmill(dir.path(), {"stability", "--job", "high.toml"});
   EXPECT_EQ(one.exit_code, 0) << describe(one);
   // optimize and placement: the steps at every (point, gamma) node, from the map's modes.
   ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",

@@ -135,7 +135,7 @@ class Catalogue {
     for (const auto& [name, bytes] : c.files) write_text(dir_ / name, bytes);
     if (!c.output.empty()) write_text(dir_ / c.output, "previous");
     const std::string kept = c.kept.empty() ? std::string() : slurp(dir_ / c.kept);
-    const Outcome r = run_redmill(dir_, c.args, c.strace, 120.0);
+    const ProgramRun r = run_redmill(dir_, c.args, c.strace, 120.0);
     last_ = describe(r);
     Verdict v = classify(c, r);
     if (v == Verdict::kHandled && (r.signal != 0 || r.exit_code != 0) && !c.kept.empty() &&
@@ -151,7 +151,7 @@ class Catalogue {
     return v;
   }
 
-  Verdict classify(const Case& c, const Outcome& r) {
+  Verdict classify(const Case& c, const ProgramRun& r) {
     if (r.timed_out) return Verdict::kHang;
     if (r.signal != 0 && r.signal != c.expect_signal) return Verdict::kCrash;
     const bool failed = r.signal != 0 || r.exit_code != 0;
@@ -666,7 +666,7 @@ TEST(Catalogue, EveryCaseIsHandled) {
            {"m.h5", {"map", "predict", "--map", "x.h5", "--q-deg", "0,10,10,0,30,0"}}}) {
     const std::string original = slurp(d / file);
     write_text(d / "x.h5", original);
-    const Outcome intact = run_redmill(d, reader);
+    const ProgramRun intact = run_redmill(d, reader);
     ASSERT_EQ(intact.exit_code, 0) << describe(intact);
     for (int seed = 0; seed < 4; ++seed) {
       for (int bytes : {1, 10, 100}) {

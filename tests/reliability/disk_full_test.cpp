@@ -40,14 +40,14 @@ Tally sweep(const fs::path& dir, const std::vector<std::string>& args, const std
   const std::string previous = slurp(dir / output);
   for (int n : failing_calls) {
     SCOPED_TRACE("pwrite64 number " + std::to_string(n) + " fails");
-    const Outcome r = run_redmill(
+    const ProgramRun r = run_redmill(
         dir, args,
         {"-e", "trace=pwrite64", "-e", "inject=pwrite64:error=ENOSPC:when=" + std::to_string(n)});
     EXPECT_EQ(r.signal, 0) << describe(r);
     EXPECT_TRUE(temporaries_in(dir).empty()) << describe(r);
     if (r.exit_code == 0) {
       // HDF5 rewrote the block later, and the read-back verified it: a complete new file.
-      const Outcome check = run_redmill(dir, check_args);
+      const ProgramRun check = run_redmill(dir, check_args);
       EXPECT_EQ(check.exit_code, 0) << "new file accepted but unreadable: " << describe(check);
       ++tally.new_file;
     } else {
@@ -89,7 +89,7 @@ TEST(DiskFull, MapWriteKeepsThePreviousFileOrWritesAVerifiedOne) {
   ASSERT_EQ(run_redmill(dir.path(), kGenerate).exit_code, 0);
   const std::vector<std::string> build = {"map",   "build", "--campaign",        "c.h5",
                                           "--out", "m.h5",  "--use-ground-truth"};
-  const Outcome first = run_redmill(dir.path(), build);
+  const ProgramRun first = run_redmill(dir.path(), build);
   ASSERT_EQ(first.exit_code, 0) << describe(first);
   const int total = count_pwrites(dir.path(), build);
   ASSERT_GT(total, 5);

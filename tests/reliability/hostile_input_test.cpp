@@ -79,7 +79,7 @@ TEST(HostileJobs, UnitSlipsOverflowsAndHugeSizesAreOneLineErrors) {
                      "axial_depth_mm = 1.0", "axial_depth_mm = 1000");
     }
     write_text(dir / "job.toml", job);
-    const Outcome r = run_redmill(dir.path(), {c.command, "--job", "job.toml"});
+    const ProgramRun r = run_redmill(dir.path(), {c.command, "--job", "job.toml"});
     SCOPED_TRACE(std::string(c.command) + " with " + c.to);
     EXPECT_EQ(r.signal, 0) << describe(r);
     EXPECT_EQ(r.exit_code, 2) << describe(r);
@@ -100,7 +100,7 @@ TEST(HostileFlags, ParseErrorsAndReinterpretedOptionsAreOneLineExit2) {
       {"map", "build", "--campaign", "c.h5", "--out", "m.h5", "--method", "kriging"},
   };
   for (const auto& args : cases) {
-    const Outcome r = run_redmill(dir.path(), args);
+    const ProgramRun r = run_redmill(dir.path(), args);
     SCOPED_TRACE(args.back());
     EXPECT_EQ(r.signal, 0) << describe(r);
     EXPECT_EQ(r.exit_code, 2) << describe(r);

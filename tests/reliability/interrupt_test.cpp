@@ -35,7 +35,7 @@ TEST(Interrupt, TermAndIntDuringACampaignWriteLeaveThePreviousFileAndNoTemporary
   for (const char* signal_name : {"SIGTERM", "SIGINT"}) {
     for (int n : {1, 5, 20, 40}) {
       SCOPED_TRACE(std::string(signal_name) + " at pwrite64 number " + std::to_string(n));
-      const Outcome r = run_redmill(dir.path(), kGenerate, kill_at("pwrite64", n, signal_name));
+      const ProgramRun r = run_redmill(dir.path(), kGenerate, kill_at("pwrite64", n, signal_name));
       EXPECT_TRUE(r.signal == SIGTERM || r.signal == SIGINT) << describe(r);
       EXPECT_TRUE(temporaries_in(dir.path()).empty()) << describe(r);
       EXPECT_EQ(slurp(dir / "c.h5"), previous) << "previous campaign lost";
@@ -50,11 +50,11 @@ TEST(Interrupt, TheNextRunRemovesTheTemporariesOfAKilledProcess) {
   TemporaryFolder dir;
   ASSERT_EQ(run_redmill(dir.path(), kGenerate).exit_code, 0);
   const std::string previous = slurp(dir / "c.h5");
-  const Outcome killed = run_redmill(dir.path(), kGenerate, kill_at("pwrite64", 20, "SIGKILL"));
+  const ProgramRun killed = run_redmill(dir.path(), kGenerate, kill_at("pwrite64", 20, "SIGKILL"));
   EXPECT_EQ(killed.signal, SIGKILL) << describe(killed);
   EXPECT_EQ(slurp(dir / "c.h5"), previous);
   ASSERT_EQ(temporaries_in(dir.path()).size(), 1u) << "SIGKILL leaves its temporary";
-  const Outcome next = run_redmill(dir.path(), kGenerate);
+  const ProgramRun next = run_redmill(dir.path(), kGenerate);
   EXPECT_EQ(next.exit_code, 0) << describe(next);
   EXPECT_TRUE(temporaries_in(dir.path()).empty());
 }

@@ -58,16 +58,16 @@ void set_joint_angle_without_digest(const fs::path& path, double value) {
 TEST(NothingDone, CampaignWhoseEveryHitIsRejectedIsAnError) {
   TemporaryFolder dir;
   ASSERT_EQ(run_redmill(dir.path(), kGenerateOnePosture).exit_code, 0);
-  const Outcome exported = run_redmill(dir.path(), {"campaign", "export", "c.h5", "--out", "x"});
+  const ProgramRun exported = run_redmill(dir.path(), {"campaign", "export", "c.h5", "--out", "x"});
   ASSERT_EQ(exported.exit_code, 0) << describe(exported);
   // The records hold 1024 samples; a pretrigger of 1000 leaves no room for the impulse, so the
   // hit check rejects every hit (weak_hit) although the manifest is valid.
   replace_in_file(dir / "x" / "manifest.csv", ",8192,100,", ",8192,1000,");
-  const Outcome imported =
+  const ProgramRun imported =
       run_redmill(dir.path(), {"campaign", "import", "--manifest", "x/manifest.csv", "--robot",
                                "x/robot.toml", "--out", "late.h5"});
   ASSERT_EQ(imported.exit_code, 0) << describe(imported);
-  const Outcome r = run_redmill(dir.path(), {"campaign", "process", "late.h5", "--out", "p.h5"});
+  const ProgramRun r = run_redmill(dir.path(), {"campaign", "process", "late.h5", "--out", "p.h5"});
   EXPECT_EQ(r.signal, 0) << describe(r);
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_TRUE(is_one_line_naming(r.err, "late.h5")) << describe(r);
@@ -76,7 +76,7 @@ TEST(NothingDone, CampaignWhoseEveryHitIsRejectedIsAnError) {
   EXPECT_FALSE(fs::exists(dir / "p.h5"));
   EXPECT_TRUE(temporaries_in(dir.path()).empty());
   // The same campaign with its pretrigger as recorded is processed (the check above can fail).
-  const Outcome good = run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"});
+  const ProgramRun good = run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"});
   EXPECT_EQ(good.exit_code, 0) << describe(good);
 }
 
@@ -87,7 +87,7 @@ TEST(NothingDone, NanJointAnglesInACampaignAreRefusedBySummaryAndProcess) {
   const std::vector<std::vector<std::string>> commands = {
       {"campaign", "summary", "c.h5"}, {"campaign", "process", "c.h5", "--out", "p.h5"}};
   for (const auto& args : commands) {
-    const Outcome r = run_redmill(dir.path(), args);
+    const ProgramRun r = run_redmill(dir.path(), args);
     SCOPED_TRACE(args[1]);
     EXPECT_EQ(r.signal, 0) << describe(r);
     EXPECT_EQ(r.exit_code, 2) << describe(r);
@@ -124,12 +124,12 @@ TEST(NothingDone, MapPredictRefusesNanAndAHugeIdwPowerIsTheNearestSample) {
             0);
   ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
   for (const char* power : {"1", "1e300"}) {
-    const Outcome built = run_redmill(
+    const ProgramRun built = run_redmill(
         dir.path(), {"map", "build", "--campaign", "p.h5", "--out",
                      std::string("m") + power + ".h5", "--method", "idw", "--power", power});
     ASSERT_EQ(built.exit_code, 0) << describe(built);
   }
-  const Outcome nan_q =
+  const ProgramRun nan_q =
       run_redmill(dir.path(), {"map", "predict", "--map", "m1.h5", "--q-deg", "0,0,nan,0,0,0"});
   EXPECT_EQ(nan_q.signal, 0) << describe(nan_q);
   EXPECT_EQ(nan_q.exit_code, 2) << describe(nan_q);
@@ -153,13 +153,13 @@ TEST(NothingDone, MapPredictRefusesNanAndAHugeIdwPowerIsTheNearestSample) {
     exact += (j > 0 ? "," : "") + std::to_string(q);
     near += (j > 0 ? "," : "") + std::to_string(j == 5 ? q + 2.0 : q);
   }
-  const Outcome sample0 =
+  const ProgramRun sample0 =
       run_redmill(dir.path(), {"map", "predict", "--map", "m1.h5", "--q-deg", exact});
-  const Outcome huge =
+  const ProgramRun huge =
       run_redmill(dir.path(), {"map", "predict", "--map", "m1e300.h5", "--q-deg", near});
-  const Outcome blend =
+  const ProgramRun blend =
       run_redmill(dir.path(), {"map", "predict", "--map", "m1.h5", "--q-deg", near});
-  for (const Outcome* r : {&sample0, &huge, &blend}) {
+  for (const ProgramRun* r : {&sample0, &huge, &blend}) {
     ASSERT_EQ(r->exit_code, 0) << describe(*r);
     EXPECT_EQ(r->out.find("null"), std::string::npos) << r->out;
   }
@@ -197,7 +197,7 @@ zeta = 0.04
 stiffness_n_per_m = 5.0e6
 )");
   for (const char* command : {"stability", "dri"}) {
-    const Outcome r = run_redmill(dir.path(), {command, "--job", "job.toml"});
+    const ProgramRun r = run_redmill(dir.path(), {command, "--job", "job.toml"});
     SCOPED_TRACE(command);
     EXPECT_EQ(r.signal, 0) << describe(r);
     EXPECT_EQ(r.exit_code, 2) << describe(r);

@@ -56,14 +56,14 @@ class OutputFolder : public ::testing::Test {
  protected:
   void SetUp() override {
     const fs::path d = dir_.path();
-    const Outcome map = run_redmill(
+    const ProgramRun map = run_redmill(
         d, {"map", "build", "--campaign", (datasets_dir() / "paper_cell/campaign.h5").string(),
             "--out", "MAP.h5", "--use-ground-truth"});
     ASSERT_EQ(map.exit_code, 0) << describe(map);
     write_text(d / "path.csv", "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n");
     write_text(d / "job.toml", "robot = \"" + (datasets_dir() / "paper_cell/robot.toml").string() +
                                    "\"\nmap = \"MAP.h5\"\n" + kJob);
-    const Outcome first = run_redmill(d, args_);
+    const ProgramRun first = run_redmill(d, args_);
     ASSERT_EQ(first.exit_code, 0) << describe(first);
     previous_ = contents(d / "out");
     ASSERT_TRUE(previous_.count("summary.json"));
@@ -79,7 +79,7 @@ TEST_F(OutputFolder, AKillAtAnyWriteLeavesTheWholePreviousFolder) {
   int cases = 0;
   for (const char* syscall : {"pwrite64", "rename"}) {
     for (int n : {1, 2, 3, 4}) {
-      const Outcome r = run_redmill(
+      const ProgramRun r = run_redmill(
           dir_.path(), args_,
           {"-e", std::string("trace=") + syscall, "-e",
            std::string("inject=") + syscall + ":signal=SIGTERM:when=" + std::to_string(n)});
@@ -98,7 +98,7 @@ TEST_F(OutputFolder, AKillAtAnyWriteLeavesTheWholePreviousFolder) {
 TEST_F(OutputFolder, AFullDiskLeavesTheWholePreviousFolder) {
   if (!have_strace()) GTEST_SKIP() << "strace not installed";
   for (int n : {1, 3, 6, 10}) {
-    const Outcome r = run_redmill(
+    const ProgramRun r = run_redmill(
         dir_.path(), args_,
         {"-e", "trace=pwrite64", "-e", "inject=pwrite64:error=ENOSPC:when=" + std::to_string(n)});
     SCOPED_TRACE("pwrite64 number " + std::to_string(n) + " fails");
@@ -116,7 +116,7 @@ TEST_F(OutputFolder, AFolderOfOtherFilesIsNeverReplaced) {
   write_text(dir_ / "mine" / "thesis.tex", "precious");
   std::vector<std::string> args = args_;
   args[4] = "mine";
-  const Outcome r = run_redmill(dir_.path(), args);
+  const ProgramRun r = run_redmill(dir_.path(), args);
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_TRUE(is_one_line_naming(r.err, "mine")) << describe(r);
   EXPECT_EQ(slurp(dir_ / "mine" / "thesis.tex"), "precious");

@@ -37,7 +37,7 @@ depth_max_mm = 8.0
 rpm_points = 5000
 threads = 1
 )");
-  const Outcome r = run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
+  const ProgramRun r = run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("redmill: lobes: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("/5000 ("), std::string::npos) << r.err;
@@ -70,7 +70,7 @@ stiffness_n_per_m = 5.0e6
 )";
   // A dense solve of 300 steps: about 8 s.
   write_text(dir / "dense.toml", job + "[sdm]\nsteps = 300\nsolver = \"dense\"\n");
-  const Outcome solve = run_redmill(dir.path(), {"stability", "--job", "dense.toml"});
+  const ProgramRun solve = run_redmill(dir.path(), {"stability", "--job", "dense.toml"});
   ASSERT_EQ(solve.exit_code, 0) << describe(solve);
   EXPECT_NE(solve.err.find("redmill: stability: sdm solve, 300 steps per tooth period (dense): "),
             std::string::npos)
@@ -79,7 +79,7 @@ stiffness_n_per_m = 5.0e6
 
   // 1 500 revolutions of wall profile: about 5 s.
   write_text(dir / "dri.toml", job);
-  const Outcome dri = run_redmill(
+  const ProgramRun dri = run_redmill(
       dir.path(), {"dri", "--job", "dri.toml", "--revolutions", "1500", "--allow-large"});
   ASSERT_EQ(dri.exit_code, 0) << describe(dri);
   EXPECT_NE(dri.err.find("redmill: dri: forced response and walls, 1500 revolutions: "),
@@ -96,7 +96,7 @@ stiffness_n_per_m = 5.0e6
   ASSERT_EQ(
       run_redmill(dir.path(), {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code,
       0);
-  const Outcome curve = run_redmill(
+  const ProgramRun curve = run_redmill(
       dir.path(),
       {"map", "gamma-plot", "--map", "m.h5", "--robot",
        (redmill::testing::datasets_dir() / "paper_cell" / "robot.toml").string(), "--point-mm",

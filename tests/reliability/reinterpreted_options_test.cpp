@@ -43,7 +43,7 @@ revolutions = 3
 [runout]
 )";
 
-void expect_refused(const Outcome& r, const std::string& named) {
+void expect_refused(const ProgramRun& r, const std::string& named) {
   EXPECT_EQ(r.signal, 0) << describe(r);
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_TRUE(is_one_line_naming(r.err, named)) << describe(r);
@@ -66,7 +66,7 @@ TEST(ReinterpretedOptions, RunoutListsMustHaveOneOffsetPerToothAndFiniteEccentri
   for (const Case& c : cases) {
     SCOPED_TRACE(c.runout);
     write_text(dir / "job.toml", std::string(kDriJob) + c.runout + "\n");
-    const Outcome r = run_redmill(dir.path(), {"dri", "--job", "job.toml"});
+    const ProgramRun r = run_redmill(dir.path(), {"dri", "--job", "job.toml"});
     if (c.accepted) {
       EXPECT_EQ(r.exit_code, 0) << describe(r);
     } else {
@@ -90,12 +90,12 @@ TEST(ReinterpretedOptions, ANegativeWindowDecayIsAnErrorNotTheFileValue) {
   write_text(dir / "frf.csv", csv);
   for (const char* decay : {"-5", "nan"}) {
     SCOPED_TRACE(decay);
-    const Outcome r = run_redmill(dir.path(), {"fit", "--frf", "frf.csv", "--out", "m.json",
-                                               "--exp-window-decay-per-s", decay});
+    const ProgramRun r = run_redmill(dir.path(), {"fit", "--frf", "frf.csv", "--out", "m.json",
+                                                  "--exp-window-decay-per-s", decay});
     expect_refused(r, "--exp-window-decay-per-s");
     EXPECT_FALSE(fs::exists(dir / "m.json"));
   }
-  const Outcome ok = run_redmill(
+  const ProgramRun ok = run_redmill(
       dir.path(), {"fit", "--frf", "frf.csv", "--out", "m.json", "--exp-window-decay-per-s", "0"});
   EXPECT_EQ(ok.exit_code, 0) << describe(ok);
 }
@@ -117,12 +117,12 @@ TEST(ReinterpretedOptions, IkRefusesABadBottomRowAndGivesEachBranchOnceWithoutLi
   const fs::path bundled =
       redmill::testing::datasets_dir() / "robots" / "abb_irb2400" / "robot.toml";
   std::string robot = slurp(bundled);
-  const Outcome limited = run_redmill(
+  const ProgramRun limited = run_redmill(
       dir.path(), {"kin", "ik", "--robot", bundled.string(), "--pose", kPoseRows + "0,0,0,1"});
   ASSERT_EQ(limited.exit_code, 0) << describe(limited);
   for (const char* bottom : {"0,0,0,2", "0.1,0,0,1", "0,0,0,0"}) {
     SCOPED_TRACE(bottom);
-    const Outcome r = run_redmill(
+    const ProgramRun r = run_redmill(
         dir.path(), {"kin", "ik", "--robot", bundled.string(), "--pose", kPoseRows + bottom});
     expect_refused(r, "--pose");
     EXPECT_NE(r.err.find("bottom row"), std::string::npos) << describe(r);
@@ -134,7 +134,7 @@ TEST(ReinterpretedOptions, IkRefusesABadBottomRowAndGivesEachBranchOnceWithoutLi
   ASSERT_NE(tool, std::string::npos);
   robot.erase(limits, tool - limits);
   write_text(dir / "free.toml", robot);
-  const Outcome free = run_redmill(
+  const ProgramRun free = run_redmill(
       dir.path(), {"kin", "ik", "--robot", "free.toml", "--pose", kPoseRows + "0,0,0,1"});
   ASSERT_EQ(free.exit_code, 0) << describe(free);
   EXPECT_EQ(count_solutions(free.out), 8u);

@@ -5,25 +5,21 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/program_run.hpp"
+
 namespace redmill::reliability {
 
-struct Outcome {
-  int exit_code = -1;      // when the process exited
-  int signal = 0;          // when a signal ended it
-  bool timed_out = false;  // killed after the timeout
-  std::string out, err;
-};
+using testing::describe;
+using testing::ProgramRun;
 
 // `redmill args...` in `dir`; with `strace_options` non-empty, under `strace -f <options>` (with
 // `-o /dev/null` unless the options name an output). With timeout_s > 0 a run still going after
-// that long is killed (SIGKILL) and reported as timed_out.
-Outcome run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
-                    const std::vector<std::string>& strace_options = {}, double timeout_s = 0.0);
+// that long is killed (SIGKILL) and reported as timed_out. A signal that ended the traced
+// `redmill` is its `signal`, as if it ran alone.
+ProgramRun run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
+                       const std::vector<std::string>& strace_options = {}, double timeout_s = 0.0);
 
 bool have_strace();
-
-// "exit 3, signal 0, stderr: ..." for assertion messages.
-std::string describe(const Outcome& outcome);
 
 // Files and folders below `dir` whose name holds ".tmp.".
 std::vector<std::filesystem::path> temporaries_in(const std::filesystem::path& dir);

@@ -7,7 +7,7 @@
 
 #include "modal/campaign_io.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/tools/cli_run.hpp"
+#include "tests/tools/cli_support.hpp"
 
 namespace redmill {
 namespace {

@@ -10,18 +10,15 @@
 
 #include "modal/campaign_io.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/tools/cli_run.hpp"
+#include "tests/tools/cli_support.hpp"
 
 namespace redmill {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::describe;
 using testing::run_redmill;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-std::string describe(const testing::CliResult& r) {
-  return "exit " + std::to_string(r.exit_code) + "\nstdout: " + r.out + "\nstderr: " + r.err;
-}
 
 class ManifestCli : public ::testing::Test {
  protected:
@@ -41,7 +38,7 @@ class ManifestCli : public ::testing::Test {
            "force_channel,response_channels\n"
         << rows;
   }
-  testing::CliResult import(std::vector<std::string> extra = {}) {
+  testing::ProgramRun import(std::vector<std::string> extra = {}) {
     std::vector<std::string> args{"campaign", "import",     "--manifest", "m.csv",
                                   "--robot",  "robot.toml", "--out",      "c.h5"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -80,11 +77,11 @@ TEST_F(ManifestCli, ClPoseIsSolvedOnTheBranchNearestTheReference) {
 TEST_F(ManifestCli, ExistingOutputIsRefusedWithoutAppendOrForce) {
   manifest("a,935,-95,121.2,0,0,1,0,,x,hit.csv,1,x=2\n");
   ASSERT_EQ(import().exit_code, 0);
-  const std::string before = testing::read_all(folder / "c.h5");
+  const std::string before = testing::slurp(folder / "c.h5");
   const auto refused = import();
   EXPECT_EQ(refused.exit_code, 2) << describe(refused);
   EXPECT_NE(refused.err.find("c.h5: exists"), std::string::npos) << refused.err;
-  EXPECT_EQ(testing::read_all(folder / "c.h5"), before);
+  EXPECT_EQ(testing::slurp(folder / "c.h5"), before);
   const auto appended = import({"--append"});
   ASSERT_EQ(appended.exit_code, 0) << describe(appended);
   auto c = read_campaign(folder / "c.h5");

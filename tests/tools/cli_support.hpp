@@ -1,9 +1,7 @@
 #pragma once
-// Support of the CLI tests: runs the built `redmill` (REDMILL_EXE) in a folder as a user does,
-// reads its CSV output, and the small stability job of the plot and output-format tests.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
+// Support of the CLI tests: the runner of the built `redmill` (tests/support/program_run.hpp),
+// files in and out, its CSV output, and the small stability job of the plot and output-format
+// tests.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -13,78 +11,15 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "tests/support/program_run.hpp"
 
 namespace redmill::testing {
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// `program args...` (program: a path) in `dir`; `extra_env` ("NAME=value") replaces those
-// variables.
-inline CliRun run_program(const std::filesystem::path& dir, const std::string& program,
-                          const std::vector<std::string>& args,
-                          const std::vector<std::string>& extra_env = {}) {
-  const auto out_path = dir / ".cli_stdout", err_path = dir / ".cli_stderr";
-  std::vector<std::string> argv_s{program};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s = extra_env;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string entry(*e);
-    bool replaced = false;
-    for (const auto& x : extra_env) {
-      replaced = replaced || entry.substr(0, entry.find('=')) == x.substr(0, x.find('='));
-    }
-    if (!replaced) env_s.push_back(entry);
-  }
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  pid_t pid = 0;
-  CliRun r;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    r.err = "posix_spawn failed";
-    return r;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  std::filesystem::remove(out_path);
-  std::filesystem::remove(err_path);
-  return r;
-}
-
-// `redmill args...` in `dir`; `extra_env` ("NAME=value") replaces those variables.
-inline CliRun run_redmill(const std::filesystem::path& dir, const std::vector<std::string>& args,
-                          const std::vector<std::string>& extra_env = {}) {
-  return run_program(dir, REDMILL_EXE, args, extra_env);
-}
-
-inline std::string describe(const CliRun& r) {
-  return "exit " + std::to_string(r.exit_code) + "\nstdout: " + r.out + "\nstderr: " + r.err;
 }
 
 inline void write_file(const std::filesystem::path& p, const std::string& text) {
@@ -109,6 +44,7 @@ inline std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     std::vector<std::string> cells;
     std::string cell;

@@ -1,9 +1,6 @@
 // Tests of the `redmill` command line against docs/interface.md: the real executable is run in a
 // temporary folder, with the bundled data of datasets/ and small jobs written by the test.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,69 +14,20 @@
 #include <vector>
 
 #include "tests/support/test_support.hpp"
-
-extern char** environ;
+#include "tests/tools/cli_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using redmill::testing::csv_rows;
 using redmill::testing::datasets_dir;
+using redmill::testing::describe;
+using redmill::testing::ProgramRun;
+using redmill::testing::run_redmill;
+using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-// Runs `redmill args...` with the working directory `dir`; stdout and stderr go to files there.
-CliRun redmill(const fs::path& dir, const std::vector<std::string>& args) {
-  const fs::path out_path = dir / ".cli_stdout", err_path = dir / ".cli_stderr";
-  std::vector<std::string> argv_s{REDMILL_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  pid_t pid = 0;
-  CliRun r;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    r.err = "posix_spawn failed";
-    return r;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  fs::remove(out_path);
-  fs::remove(err_path);
-  return r;
-}
-
-std::string describe(const CliRun& r) {
-  return "exit " + std::to_string(r.exit_code) + "\nstdout: " + r.out + "\nstderr: " + r.err;
-}
+using redmill::testing::write_file;
 
 json parse_json(const std::string& text) {
   json j = json::parse(text, nullptr, false);
@@ -88,23 +36,6 @@ json parse_json(const std::string& text) {
 }
 
 std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
-
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    if (line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 // No `*.tmp.*` file left behind by the atomic writers.
 void expect_no_temporaries(const fs::path& dir) {
@@ -164,42 +95,43 @@ std::string replace_once(std::string text, const std::string& from, const std::s
 // ---------------------------------------------------------------------------------------------
 TEST(Cli, VersionHelpAndUnknownSubcommand) {
   TemporaryFolder tmp;
-  const CliRun version = redmill(tmp.path(), {"--version"});
+  const ProgramRun version = run_redmill(tmp.path(), {"--version"});
   EXPECT_EQ(version.exit_code, 0) << describe(version);
   EXPECT_NE((version.out + version.err).find_first_of("0123456789"), std::string::npos);
 
-  const CliRun help = redmill(tmp.path(), {"--help"});
+  const ProgramRun help = run_redmill(tmp.path(), {"--help"});
   EXPECT_EQ(help.exit_code, 0) << describe(help);
   for (const char* sub :
        {"frf", "fit", "stability", "lobes", "dri", "kin", "campaign", "map", "optimize"}) {
     EXPECT_NE(help.out.find(sub), std::string::npos) << "--help does not list " << sub;
   }
-  const CliRun sub_help = redmill(tmp.path(), {"frf", "--help"});
+  const ProgramRun sub_help = run_redmill(tmp.path(), {"frf", "--help"});
   EXPECT_EQ(sub_help.exit_code, 0) << describe(sub_help);
   EXPECT_NE(sub_help.out.find("--input"), std::string::npos);
 
-  const CliRun unknown = redmill(tmp.path(), {"no-such-command"});
+  const ProgramRun unknown = run_redmill(tmp.path(), {"no-such-command"});
   EXPECT_NE(unknown.exit_code, 0) << describe(unknown);
   EXPECT_FALSE(unknown.err.empty());
 }
 
 TEST(Cli, UnknownSubcommandIsNamed) {
   TemporaryFolder tmp;
-  const CliRun unknown = redmill(tmp.path(), {"no-such-command"});
+  const ProgramRun unknown = run_redmill(tmp.path(), {"no-such-command"});
   EXPECT_NE(unknown.exit_code, 0) << describe(unknown);
   EXPECT_NE(unknown.err.find("no-such-command"), std::string::npos) << unknown.err;
 }
 
 TEST(Cli, CampaignSummaryOfThePaperCell) {
   TemporaryFolder tmp;
-  const CliRun r = redmill(tmp.path(), {"campaign", "summary", ds("paper_cell/campaign.h5")});
+  const ProgramRun r =
+      run_redmill(tmp.path(), {"campaign", "summary", ds("paper_cell/campaign.h5")});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(r.out);
   EXPECT_EQ(j.at("postures").get<int>(), 135);
   EXPECT_EQ(j.at("directions"), json::array({"x", "y"}));
   EXPECT_TRUE(j.at("synthetic").get<bool>());
 
-  const CliRun missing = redmill(tmp.path(), {"campaign", "summary", "missing.h5"});
+  const ProgramRun missing = run_redmill(tmp.path(), {"campaign", "summary", "missing.h5"});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.err.find("missing.h5"), std::string::npos) << missing.err;
 }
@@ -207,8 +139,9 @@ TEST(Cli, CampaignSummaryOfThePaperCell) {
 // ---------------------------------------------------------------------------------------------
 TEST(Cli, KinFkMatchesKdlReferenceAtZero) {
   TemporaryFolder tmp;
-  const CliRun r = redmill(tmp.path(), {"kin", "fk", "--robot", ds("robots/abb_irb2400/robot.toml"),
-                                        "--q-deg", "0,0,0,0,0,0"});
+  const ProgramRun r = run_redmill(
+      tmp.path(),
+      {"kin", "fk", "--robot", ds("robots/abb_irb2400/robot.toml"), "--q-deg", "0,0,0,0,0,0"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json pose = parse_json(r.out).at("pose");
   ASSERT_EQ(pose.size(), 16u);
@@ -243,7 +176,7 @@ TEST(Cli, KinIkReturnsTheOriginalJoints) {
   const std::vector<double> q = {10, 20, -15, 30, 40, 50};
   std::string q_text;
   for (double x : q) q_text += (q_text.empty() ? "" : ",") + std::to_string(x);
-  const CliRun fk = redmill(tmp.path(), {"kin", "fk", "--robot", robot, "--q-deg", q_text});
+  const ProgramRun fk = run_redmill(tmp.path(), {"kin", "fk", "--robot", robot, "--q-deg", q_text});
   ASSERT_EQ(fk.exit_code, 0) << describe(fk);
   std::string pose_text;
   const json fk_json = parse_json(fk.out);
@@ -253,7 +186,8 @@ TEST(Cli, KinIkReturnsTheOriginalJoints) {
     s << x.get<double>();
     pose_text += (pose_text.empty() ? "" : " ") + s.str();
   }
-  const CliRun ik = redmill(tmp.path(), {"kin", "ik", "--robot", robot, "--pose", pose_text});
+  const ProgramRun ik =
+      run_redmill(tmp.path(), {"kin", "ik", "--robot", robot, "--pose", pose_text});
   ASSERT_EQ(ik.exit_code, 0) << describe(ik) << "\npose: " << pose_text;
   const json sols = parse_json(ik.out).at("solutions");
   ASSERT_GE(sols.size(), 2u);
@@ -275,13 +209,14 @@ TEST(Cli, KinIkReturnsTheOriginalJoints) {
 
 TEST(Cli, KinMalformedJointsNameTheOptionAndValue) {
   TemporaryFolder tmp;
-  const CliRun r = redmill(tmp.path(), {"kin", "fk", "--robot", ds("robots/abb_irb2400/robot.toml"),
-                                        "--q-deg", "0,0,abc,0,0,0"});
+  const ProgramRun r = run_redmill(
+      tmp.path(),
+      {"kin", "fk", "--robot", ds("robots/abb_irb2400/robot.toml"), "--q-deg", "0,0,abc,0,0,0"});
   EXPECT_NE(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("--q-deg"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("abc"), std::string::npos) << r.err;
 
-  const CliRun five = redmill(
+  const ProgramRun five = run_redmill(
       tmp.path(),
       {"kin", "fk", "--robot", ds("robots/abb_irb2400/robot.toml"), "--q-deg", "1,2,3,4,5"});
   EXPECT_NE(five.exit_code, 0) << describe(five);
@@ -290,10 +225,10 @@ TEST(Cli, KinMalformedJointsNameTheOptionAndValue) {
 
 TEST(Cli, KinSweepTable) {
   TemporaryFolder tmp;
-  const CliRun r =
-      redmill(tmp.path(), {"kin", "sweep", "--robot", ds("paper_cell/robot.toml"), "--point",
-                           "935.0,-95.0,121.2,0,0,1", "--gamma-min-deg", "-30", "--gamma-max-deg",
-                           "30", "--gamma-step-deg", "15", "--out", "sweep.csv"});
+  const ProgramRun r = run_redmill(
+      tmp.path(), {"kin", "sweep", "--robot", ds("paper_cell/robot.toml"), "--point",
+                   "935.0,-95.0,121.2,0,0,1", "--gamma-min-deg", "-30", "--gamma-max-deg", "30",
+                   "--gamma-step-deg", "15", "--out", "sweep.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const auto rows = csv_rows(slurp(tmp / "sweep.csv"));
   ASSERT_EQ(rows.size(), 6u);  // header + 5 gammas
@@ -314,7 +249,7 @@ TEST(Cli, FrfOfTheFivePyfrfHits) {
     args.push_back(ds("pyfrf_impact_5hits/measurements_" + std::to_string(i) + ".npy"));
   }
   args.insert(args.end(), {"--out", "FRF.csv", "--report", "REPORT.json"});
-  const CliRun r = redmill(tmp.path(), args);
+  const ProgramRun r = run_redmill(tmp.path(), args);
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   // `#` lines (form, units, windows) come before the column header.
   std::string table;
@@ -352,7 +287,7 @@ TEST(Cli, FrfOfTheFivePyfrfHits) {
 TEST(Cli, FrfUnknownExtensionNamesTheFile) {
   TemporaryFolder tmp;
   write_file(tmp / "hit.xyz", "1 2 3\n");
-  const CliRun r = redmill(tmp.path(), {"frf", "--input", "hit.xyz", "--out", "FRF.csv"});
+  const ProgramRun r = run_redmill(tmp.path(), {"frf", "--input", "hit.xyz", "--out", "FRF.csv"});
   EXPECT_NE(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("hit.xyz"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "FRF.csv"));
@@ -384,7 +319,7 @@ void write_two_mode_frf(const fs::path& path) {
 TEST(Cli, FitRecoversAnAnalyticTwoModeReceptance) {
   TemporaryFolder tmp;
   write_two_mode_frf(tmp / "FRF.csv");
-  const CliRun r = redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"fit", "--frf", "FRF.csv", "--out", "MODES.json", "--band-hz", "50:600"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(slurp(tmp / "MODES.json"));
@@ -439,7 +374,7 @@ void write_coupled_frfs(const fs::path& dir) {
 TEST(Cli, FitSeveralFrfsGivesTheModeShapes) {
   TemporaryFolder tmp;
   write_coupled_frfs(tmp.path());
-  const CliRun r = redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"fit",   "--frf",   "Hxx.csv", "--frf", "Hxy.csv",    "--frf",     "Hyx.csv",
                    "--frf", "Hyy.csv", "--dof",   "x:x",   "--dof",      "x:y",       "--dof",
                    "y:x",   "--dof",   "y:y",     "--out", "MODES.json", "--band-hz", "50:600"});
@@ -462,8 +397,8 @@ TEST(Cli, FitSeveralFrfsGivesTheModeShapes) {
   }
   EXPECT_NEAR(shapes.at("mac")[0][1].get<double>(), 0.0, 1e-6);
   // One DOF label per FRF, or a one-line error.
-  const CliRun bad = redmill(tmp.path(), {"fit", "--frf", "Hxx.csv", "--frf", "Hxy.csv", "--dof",
-                                          "x:x", "--out", "BAD.json"});
+  const ProgramRun bad = run_redmill(tmp.path(), {"fit", "--frf", "Hxx.csv", "--frf", "Hxy.csv",
+                                                  "--dof", "x:x", "--out", "BAD.json"});
   EXPECT_EQ(bad.exit_code, 2) << describe(bad);
   EXPECT_NE(bad.err.find("--dof"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(tmp / "BAD.json"));
@@ -472,7 +407,7 @@ TEST(Cli, FitSeveralFrfsGivesTheModeShapes) {
 TEST(Cli, FitBandOutsideTheDataFailsClearly) {
   TemporaryFolder tmp;
   write_two_mode_frf(tmp / "FRF.csv");
-  const CliRun r = redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"fit", "--frf", "FRF.csv", "--out", "MODES.json", "--band-hz", "2000:3000"});
   EXPECT_NE(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("band"), std::string::npos) << r.err;
@@ -490,7 +425,7 @@ TEST(Cli, FitBandOutsideTheDataFailsClearly) {
 TEST(Cli, StabilityOfTheExampleJob) {
   TemporaryFolder tmp;
   write_file(tmp / "job.toml", kExampleJob);
-  const CliRun r = redmill(tmp.path(), {"stability", "--job", "job.toml"});
+  const ProgramRun r = run_redmill(tmp.path(), {"stability", "--job", "job.toml"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(r.out);
   for (const char* key : {"spectral_radius", "stable", "method", "steps"}) {
@@ -505,7 +440,7 @@ TEST(Cli, StabilityOfTheExampleJob) {
   // flexible 5 N/um tool (the lobes' minimum lies near 1 mm), so rho must grow past 1.
   write_file(tmp / "deep.toml",
              replace_once(kExampleJob, "axial_depth_mm = 1.0", "axial_depth_mm = 10.0"));
-  const CliRun deep = redmill(tmp.path(), {"stability", "--job", "deep.toml"});
+  const ProgramRun deep = run_redmill(tmp.path(), {"stability", "--job", "deep.toml"});
   ASSERT_EQ(deep.exit_code, 0) << describe(deep);
   const json jd = parse_json(deep.out);
   EXPECT_GT(jd.at("spectral_radius").get<double>(), rho);
@@ -515,16 +450,16 @@ TEST(Cli, StabilityOfTheExampleJob) {
 TEST(Cli, StabilityJobErrorsNameTheKey) {
   TemporaryFolder tmp;
   write_file(tmp / "zero.toml", replace_once(kExampleJob, "teeth = 3", "teeth = 0"));
-  const CliRun zero = redmill(tmp.path(), {"stability", "--job", "zero.toml"});
+  const ProgramRun zero = run_redmill(tmp.path(), {"stability", "--job", "zero.toml"});
   EXPECT_NE(zero.exit_code, 0) << describe(zero);
   EXPECT_NE(zero.err.find("tool.teeth"), std::string::npos) << zero.err;
 
   write_file(tmp / "typo.toml", replace_once(kExampleJob, "helix_deg = 0.0", "helix_dge = 0.0"));
-  const CliRun typo = redmill(tmp.path(), {"stability", "--job", "typo.toml"});
+  const ProgramRun typo = run_redmill(tmp.path(), {"stability", "--job", "typo.toml"});
   EXPECT_NE(typo.exit_code, 0) << describe(typo);
   EXPECT_NE(typo.err.find("helix_dge"), std::string::npos) << typo.err;
 
-  const CliRun missing = redmill(tmp.path(), {"stability", "--job", "nope.toml"});
+  const ProgramRun missing = run_redmill(tmp.path(), {"stability", "--job", "nope.toml"});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.err.find("nope.toml"), std::string::npos) << missing.err;
 }
@@ -537,17 +472,18 @@ TEST(Cli, ModesPolicyPerCommand) {
   no_modes =
       no_modes.substr(0, no_modes.find("[[modes.x]]")) + no_modes.substr(no_modes.find("[lobes]"));
   write_file(tmp / "rigid.toml", no_modes);
-  const CliRun stability = redmill(tmp.path(), {"stability", "--job", "rigid.toml"});
+  const ProgramRun stability = run_redmill(tmp.path(), {"stability", "--job", "rigid.toml"});
   EXPECT_EQ(stability.exit_code, 2) << describe(stability);
   EXPECT_NE(stability.err.find("rigid.toml: modes: missing"), std::string::npos) << stability.err;
-  const CliRun dri = redmill(tmp.path(), {"dri", "--job", "rigid.toml"});
+  const ProgramRun dri = run_redmill(tmp.path(), {"dri", "--job", "rigid.toml"});
   EXPECT_EQ(dri.exit_code, 2) << describe(dri);
   EXPECT_NE(dri.err.find("--frf-x"), std::string::npos) << dri.err;
 
   write_file(tmp / "opt.toml", "robot = \"" + ds("paper_cell/robot.toml") +
                                    "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
                                    ds("paper_cell/slots.csv") + "\"\n" + kExampleJob);
-  const CliRun optimize = redmill(tmp.path(), {"optimize", "--job", "opt.toml", "--out", "o"});
+  const ProgramRun optimize =
+      run_redmill(tmp.path(), {"optimize", "--job", "opt.toml", "--out", "o"});
   EXPECT_EQ(optimize.exit_code, 2) << describe(optimize);
   EXPECT_NE(optimize.err.find("opt.toml: modes = (table): not allowed here"), std::string::npos)
       << optimize.err;
@@ -561,9 +497,9 @@ TEST(Cli, SameCutSameSpectralRadiusInEveryCommand) {
   automatic = automatic.substr(0, automatic.find("[sdm]"));
   write_file(tmp / "auto.toml", automatic);
   write_file(tmp / "order.toml", automatic + "[sdm]\norder = 1\n");
-  const CliRun a = redmill(tmp.path(), {"stability", "--job", "auto.toml"});
-  const CliRun b = redmill(tmp.path(), {"stability", "--job", "order.toml"});
-  const CliRun d = redmill(tmp.path(), {"dri", "--job", "auto.toml"});
+  const ProgramRun a = run_redmill(tmp.path(), {"stability", "--job", "auto.toml"});
+  const ProgramRun b = run_redmill(tmp.path(), {"stability", "--job", "order.toml"});
+  const ProgramRun d = run_redmill(tmp.path(), {"dri", "--job", "auto.toml"});
   ASSERT_EQ(a.exit_code, 0) << describe(a);
   ASSERT_EQ(b.exit_code, 0) << describe(b);
   ASSERT_EQ(d.exit_code, 0) << describe(d);
@@ -578,7 +514,8 @@ TEST(Cli, SameCutSameSpectralRadiusInEveryCommand) {
 TEST(Cli, LobesTable) {
   TemporaryFolder tmp;
   write_file(tmp / "job.toml", kExampleJob);
-  const CliRun r = redmill(tmp.path(), {"lobes", "--job", "job.toml", "--out", "LOBES.csv"});
+  const ProgramRun r =
+      run_redmill(tmp.path(), {"lobes", "--job", "job.toml", "--out", "LOBES.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const std::string text = slurp(tmp / "LOBES.csv");
   EXPECT_EQ(first_line(text).rfind("spindle_rpm,depth_limit_mm", 0), 0u) << first_line(text);
@@ -599,7 +536,7 @@ TEST(Cli, LobesTable) {
 TEST(Cli, DriOfTheExampleJob) {
   TemporaryFolder tmp;
   write_file(tmp / "job.toml", kExampleJob);
-  const CliRun r = redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"dri", "--job", "job.toml", "--out", "DRI.json", "--profile", "PROFILE.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(slurp(tmp / "DRI.json"));
@@ -622,9 +559,9 @@ class CliMap : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new TemporaryFolder;
-    build_ = new CliRun(
-        redmill(folder_->path(), {"map", "build", "--campaign", ds("paper_cell/campaign.h5"),
-                                  "--out", "MAP.h5", "--use-ground-truth", "--method", "idw"}));
+    build_ = new ProgramRun(
+        run_redmill(folder_->path(), {"map", "build", "--campaign", ds("paper_cell/campaign.h5"),
+                                      "--out", "MAP.h5", "--use-ground-truth", "--method", "idw"}));
   }
   static void TearDownTestSuite() {
     delete build_;
@@ -632,10 +569,10 @@ class CliMap : public ::testing::Test {
   }
   static fs::path map_path() { return folder_->path() / "MAP.h5"; }
   static TemporaryFolder* folder_;
-  static CliRun* build_;
+  static ProgramRun* build_;
 };
 TemporaryFolder* CliMap::folder_ = nullptr;
-CliRun* CliMap::build_ = nullptr;
+ProgramRun* CliMap::build_ = nullptr;
 
 TEST_F(CliMap, BuildPredictAtASampleGivesItsGroundTruth) {
   ASSERT_EQ(build_->exit_code, 0) << describe(*build_);
@@ -653,8 +590,8 @@ TEST_F(CliMap, BuildPredictAtASampleGivesItsGroundTruth) {
     q_text += (q_text.empty() ? "" : ",") + s.str();
   }
   TemporaryFolder tmp;
-  const CliRun r =
-      redmill(tmp.path(), {"map", "predict", "--map", map_path().string(), "--q-deg", q_text});
+  const ProgramRun r =
+      run_redmill(tmp.path(), {"map", "predict", "--map", map_path().string(), "--q-deg", q_text});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(r.out);
   for (const char* dir : {"x", "y"}) {
@@ -685,8 +622,8 @@ TEST_F(CliMap, BuildPredictAtASampleGivesItsGroundTruth) {
       "axial_depth_mm = 1.0\n";
   write_file(tmp / "by_file.toml", "modes_file = \"P.json\"\n" + cut);
   write_file(tmp / "typed.toml", cut + typed.str());
-  const CliRun by_file = redmill(tmp.path(), {"stability", "--job", "by_file.toml"});
-  const CliRun by_hand = redmill(tmp.path(), {"stability", "--job", "typed.toml"});
+  const ProgramRun by_file = run_redmill(tmp.path(), {"stability", "--job", "by_file.toml"});
+  const ProgramRun by_hand = run_redmill(tmp.path(), {"stability", "--job", "typed.toml"});
   ASSERT_EQ(by_file.exit_code, 0) << describe(by_file);
   ASSERT_EQ(by_hand.exit_code, 0) << describe(by_hand);
   EXPECT_EQ(by_file.out, by_hand.out);
@@ -695,7 +632,7 @@ TEST_F(CliMap, BuildPredictAtASampleGivesItsGroundTruth) {
 TEST_F(CliMap, Validate) {
   ASSERT_EQ(build_->exit_code, 0) << describe(*build_);
   TemporaryFolder tmp;
-  const CliRun r = redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"map", "validate", "--map", map_path().string(), "--out", "validate.json"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const json j = parse_json(slurp(tmp / "validate.json"));
@@ -717,7 +654,7 @@ TEST_F(CliMap, OptimizeSmallJob) {
         "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -30\nmax_deg = 30\nstep_deg = "
         "15\nobjective = \"dri\"\nsmooth = true\n";
   write_file(tmp / "job.toml", job);
-  const CliRun r = redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
+  const ProgramRun r = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << describe(r) << "\njob:\n" << job;
   const fs::path out = tmp / "out";
   const std::string sweep_text = slurp(out / "gamma_sweep.csv");
@@ -778,7 +715,7 @@ TEST_F(CliMap, OptimizeReadsTheDriTable) {
         "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -30\nmax_deg = 30\nstep_deg = "
         "30\n\n[dri]\ndefinition = \"literal\"\n";
   write_file(tmp / "job.toml", job);
-  const CliRun r = redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
+  const ProgramRun r = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const auto sweep = csv_rows(slurp(tmp / "out" / "gamma_sweep.csv"));
   const auto& header = sweep.at(0);
@@ -817,11 +754,11 @@ TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
     args.insert(args.end(), grid.begin(), grid.end());
     return args;
   };
-  const CliRun kin =
-      redmill(tmp.path(), with_grid({"kin", "sweep", "--robot", robot, "--point",
-                                     "935.0,-95.0,121.2,0,0,1", "--out", "kin.csv"}));
+  const ProgramRun kin =
+      run_redmill(tmp.path(), with_grid({"kin", "sweep", "--robot", robot, "--point",
+                                         "935.0,-95.0,121.2,0,0,1", "--out", "kin.csv"}));
   ASSERT_EQ(kin.exit_code, 0) << describe(kin);
-  const CliRun map = redmill(
+  const ProgramRun map = run_redmill(
       tmp.path(),
       with_grid({"map", "gamma-plot", "--map", map_path().string(), "--robot", robot, "--point-mm",
                  "935.0,-95.0,121.2", "--axis", "0,0,1", "--out", "map.csv"}));
@@ -833,7 +770,8 @@ TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
         "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = "
         "10\nobjective = \"dri\"\nsmooth = false\n";
   write_file(tmp / "job.toml", job);
-  const CliRun optimize = redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
+  const ProgramRun optimize =
+      run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(optimize.exit_code, 0) << describe(optimize);
 
   // gamma (deg) -> q1..q6 (deg) of each table: first q column, rows with joints only.

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::testing {
@@ -69,12 +70,10 @@ inline void run_example(const std::string& name, const std::vector<std::string>&
   TemporaryFolder logs, out;
   const auto script = source_dir() / "examples" / name / "run.sh";
   ASSERT_TRUE(std::filesystem::exists(script)) << script;
-  // The log goes beside the output folder: `optimize --out` refuses a folder holding other files.
-  const auto log = logs / "run.log";
-  const std::string command = "sh '" + script.string() + "' '" + REDMILL_EXE + "' '" +
-                              out.path().string() + "' > '" + log.string() + "' 2>&1";
-  const int rc = std::system(command.c_str());
-  ASSERT_EQ(rc, 0) << command << "\n" << read_text(log);
+  // It runs beside the output folder: `optimize --out` refuses a folder holding other files.
+  const auto run =
+      run_program(logs.path(), "/bin/sh", {script.string(), REDMILL_EXE, out.path().string()});
+  ASSERT_EQ(run.exit_code, 0) << script << "\n" << describe(run);
   for (const auto& file : outputs) {
     const auto path = out / file;
     ASSERT_TRUE(std::filesystem::exists(path)) << name << ": " << file << " not written";

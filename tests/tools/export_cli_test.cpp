@@ -1,9 +1,6 @@
 // `redmill export` as a user runs it: a plan folder in, RAPID / KRL / CSV out; bad input gives one
 // line on stderr, exit code 2, and no output file.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,64 +11,17 @@
 
 #include "tests/robotprog/program_reader.hpp"
 #include "tests/support/test_support.hpp"
-
-extern char** environ;
+#include "tests/tools/cli_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using redmill::testing::datasets_dir;
+using redmill::testing::ProgramRun;
+using redmill::testing::run_redmill;
+using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-// `redmill args...` in `dir`, stdout and stderr captured.
-CliResult redmill(const fs::path& dir, const std::vector<std::string>& args) {
-  const fs::path out_path = dir / ".stdout", err_path = dir / ".stderr";
-  std::vector<std::string> argv_s{REDMILL_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  pid_t pid = 0;
-  CliResult r;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
-    posix_spawn_file_actions_destroy(&actions);
-    r.err = "posix_spawn failed";
-    return r;
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  fs::remove(out_path);
-  fs::remove(err_path);
-  return r;
-}
+using redmill::testing::write_file;
 
 std::string robot_toml(const std::string& name) {
   return (datasets_dir() / "robots" / name / "robot.toml").string();
@@ -85,7 +35,7 @@ const char* kPlan =
     "2,0,,,5,21,9,31,41,52,0,2,0\n"
     "3,0,,,95,22,8,-92,-42,-265,0,2,0\n";
 
-void expect_one_line_error(const CliResult& r, const std::string& word) {
+void expect_one_line_error(const ProgramRun& r, const std::string& word) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(word), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -96,9 +46,9 @@ TEST(ExportCli, WritesEveryFormat) {
   fs::create_directory(tmp / "plan");
   write_file(tmp / "plan" / "plan.csv", kPlan);
   const std::string robot = robot_toml("abb_irb2400");
-  CliResult r =
-      redmill(tmp.path(), {"export", "--plan", "plan", "--format", "rapid", "--out", "cut.mod",
-                           "--robot", robot, "--feed-mm-per-s", "20", "--zone", "z1"});
+  ProgramRun r =
+      run_redmill(tmp.path(), {"export", "--plan", "plan", "--format", "rapid", "--out", "cut.mod",
+                               "--robot", robot, "--feed-mm-per-s", "20", "--zone", "z1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("3 points"), std::string::npos) << r.out;
   const auto rapid = redmill::testing::read_rapid(slurp(tmp / "cut.mod"));
@@ -112,8 +62,8 @@ TEST(ExportCli, WritesEveryFormat) {
   // Point 3: axes 1, 4, 6 in quadrants 1, -2, -3 and axis 5 negative (cfx bit 0).
   EXPECT_EQ(rapid.targets.at("p3").configuration, (std::vector<int>{1, -2, -3, 1}));
 
-  r = redmill(tmp.path(), {"export", "--plan", "plan", "--format", "krl", "--out", "cut.src",
-                           "--robot", robot, "--feed-mm-per-s", "20"});
+  r = run_redmill(tmp.path(), {"export", "--plan", "plan", "--format", "krl", "--out", "cut.src",
+                               "--robot", robot, "--feed-mm-per-s", "20"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto krl = redmill::testing::read_krl(slurp(tmp / "cut.src"), slurp(tmp / "cut.dat"));
   ASSERT_EQ(krl.moves.size(), 3u);
@@ -122,8 +72,8 @@ TEST(ExportCli, WritesEveryFormat) {
   // Point 3: A4, A5, A6 negative (T bits 3, 4, 5); wrist in front of the arm, A5 < 0 (S 2 + 4).
   EXPECT_EQ(krl.targets.at("XP3").configuration, (std::vector<int>{6, 8 + 16 + 32}));
 
-  r = redmill(tmp.path(), {"export", "--plan", "plan/plan.csv", "--format", "csv", "--out",
-                           "cut.csv", "--robot", robot, "--feed-mm-per-s", "20"});
+  r = run_redmill(tmp.path(), {"export", "--plan", "plan/plan.csv", "--format", "csv", "--out",
+                               "cut.csv", "--robot", robot, "--feed-mm-per-s", "20"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = slurp(tmp / "cut.csv");
   EXPECT_EQ(csv.rfind("point_id,gamma_deg,move,x_mm,y_mm,z_mm,i,j,k,qw,qx,qy,qz,q1_deg", 0), 0u);
@@ -142,34 +92,34 @@ TEST(ExportCli, BadInputIsOneLineExitTwoAndNothingWritten) {
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   };
-  expect_one_line_error(redmill(tmp.path(), with({"--format", "gcode"})), "--format");
-  expect_one_line_error(redmill(tmp.path(), with({"--format", "rapid", "--zone", "z3"})), "z3");
+  expect_one_line_error(run_redmill(tmp.path(), with({"--format", "gcode"})), "--format");
+  expect_one_line_error(run_redmill(tmp.path(), with({"--format", "rapid", "--zone", "z3"})), "z3");
+  expect_one_line_error(run_redmill(tmp.path(), {"export", "--plan", "nowhere", "--format", "rapid",
+                                                 "--out", "x.mod"}),
+                        "nowhere");
   expect_one_line_error(
-      redmill(tmp.path(), {"export", "--plan", "nowhere", "--format", "rapid", "--out", "x.mod"}),
-      "nowhere");
-  expect_one_line_error(
-      redmill(tmp.path(), {"export", "--plan", "plan", "--format", "rapid", "--out",
-                           "missing/x.mod", "--robot", robot, "--feed-mm-per-s", "20"}),
+      run_redmill(tmp.path(), {"export", "--plan", "plan", "--format", "rapid", "--out",
+                               "missing/x.mod", "--robot", robot, "--feed-mm-per-s", "20"}),
       "missing/x.mod");
   // A non-finite value and an infeasible point, each named.
   fs::create_directory(tmp / "nan");
   std::string text = kPlan;
   text.replace(text.find("95,22"), 2, "nan");
   write_file(tmp / "nan" / "plan.csv", text);
-  expect_one_line_error(redmill(tmp.path(), {"export", "--plan", "nan", "--format", "rapid",
-                                             "--out", "x.mod", "--robot", robot}),
+  expect_one_line_error(run_redmill(tmp.path(), {"export", "--plan", "nan", "--format", "rapid",
+                                                 "--out", "x.mod", "--robot", robot}),
                         "point 3");
   fs::create_directory(tmp / "gap");
   text = kPlan;
   text.replace(text.find("21,9"), 2, "");
   write_file(tmp / "gap" / "plan.csv", text);
-  expect_one_line_error(redmill(tmp.path(), {"export", "--plan", "gap", "--format", "krl", "--out",
-                                             "x.src", "--robot", robot}),
+  expect_one_line_error(run_redmill(tmp.path(), {"export", "--plan", "gap", "--format", "krl",
+                                                 "--out", "x.src", "--robot", robot}),
                         "point 2");
   // A plan that records another robot.
   write_file(tmp / "plan" / "summary.json",
              R"({"robot": {"name": "KUKA KR 6 R700 sixx", "fingerprint": "0123456789abcdef"}})");
-  expect_one_line_error(redmill(tmp.path(), with({"--format", "rapid"})), "not the robot");
+  expect_one_line_error(run_redmill(tmp.path(), with({"--format", "rapid"})), "not the robot");
   for (const char* name : {"x.mod", "x.src", "x.dat", "missing"}) {
     EXPECT_FALSE(fs::exists(tmp / name)) << name << " written";
   }
@@ -207,9 +157,9 @@ max_deg = 30
 step_deg = 15
 dynamics = false
 )");
-  CliResult r = redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
+  ProgramRun r = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  r = redmill(tmp.path(), {"export", "--plan", "out", "--format", "krl", "--out", "kin.src"});
+  r = run_redmill(tmp.path(), {"export", "--plan", "out", "--format", "krl", "--out", "kin.src"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // the KR 6's Status and Turn single out every planned solution
   const auto krl = redmill::testing::read_krl(slurp(tmp / "kin.src"), slurp(tmp / "kin.dat"));
@@ -220,8 +170,9 @@ dynamics = false
   std::string job = slurp(tmp / "job.toml");
   job.replace(job.find("dynamics = false"), 16, "dynamics = true");
   write_file(tmp / "job2.toml", job);
-  expect_one_line_error(redmill(tmp.path(), {"optimize", "--job", "job2.toml", "--out", "out2"}),
-                        "map / campaign");
+  expect_one_line_error(
+      run_redmill(tmp.path(), {"optimize", "--job", "job2.toml", "--out", "out2"}),
+      "map / campaign");
 }
 
 }  // namespace

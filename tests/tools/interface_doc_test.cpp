@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tools/interface_doc.hpp"
 
@@ -122,14 +122,9 @@ std::string read_text(const std::filesystem::path& path) {
 }
 
 std::string run_listing() {
-  const std::string command = std::string("'") + REDMILL_EXE + "' --list-interface";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return {};
-  std::string out;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  return status == 0 ? out : std::string();
+  const redmill::testing::TemporaryFolder folder;
+  const auto listing = redmill::testing::run_redmill(folder.path(), {"--list-interface"});
+  return listing.exit_code == 0 ? listing.out : std::string();
 }
 
 TEST(InterfaceDoc, EveryRegisteredCommandAndOptionIsDocumented) {

@@ -2,7 +2,6 @@
 // every CSV column of a command's outputs must be named, in backticks, in that command's section.
 // The commands run on the bundled data and small jobs, as a user would run them.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tools/interface_doc.hpp"
 
@@ -21,31 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using redmill::testing::ProgramRun;
 using redmill::testing::read_text_file;
+using redmill::testing::run_redmill;
 using redmill::testing::TemporaryFolder;
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct CommandRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CommandRun redmill(const fs::path& dir, const std::vector<std::string>& args) {
-  std::string command = "cd " + quoted(dir.string()) + " && " + quoted(REDMILL_EXE);
-  for (const auto& a : args) command += " " + quoted(a);
-  command += " > .out 2> .err";
-  CommandRun r;
-  const int raw = std::system(command.c_str());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text_file((dir / ".out").string());
-  r.err = read_text_file((dir / ".err").string());
-  return r;
-}
 
 // The identifiers inside the backtick spans of a text.
 std::set<std::string> code_words(const std::string& markdown) {
@@ -157,45 +136,46 @@ steps = 30
 TEST_F(InterfaceOutputs, MillingCommands) {
   const fs::path job = tmp_ / "job.toml";
   std::ofstream(job) << kJob;
-  const CommandRun stability = redmill(tmp_.path(), {"stability", "--job", job.string()});
-  ASSERT_EQ(stability.status, 0) << stability.err;
+  const ProgramRun stability = run_redmill(tmp_.path(), {"stability", "--job", job.string()});
+  ASSERT_EQ(stability.exit_code, 0) << stability.err;
   expect_json_documented("redmill stability", "result JSON", stability.out);
 
-  const CommandRun lobes =
-      redmill(tmp_.path(), {"lobes", "--job", job.string(), "--out", "lobes.csv"});
-  ASSERT_EQ(lobes.status, 0) << lobes.err;
+  const ProgramRun lobes =
+      run_redmill(tmp_.path(), {"lobes", "--job", job.string(), "--out", "lobes.csv"});
+  ASSERT_EQ(lobes.exit_code, 0) << lobes.err;
   expect_csv_documented("redmill lobes", "LOBES.csv",
                         read_text_file((tmp_ / "lobes.csv").string()));
 
-  const CommandRun dri = redmill(tmp_.path(), {"dri", "--job", job.string(), "--profile", "p.csv"});
-  ASSERT_EQ(dri.status, 0) << dri.err;
+  const ProgramRun dri =
+      run_redmill(tmp_.path(), {"dri", "--job", job.string(), "--profile", "p.csv"});
+  ASSERT_EQ(dri.exit_code, 0) << dri.err;
   expect_json_documented("redmill dri", "result JSON", dri.out);
   expect_csv_documented("redmill dri", "PROFILE.csv", read_text_file((tmp_ / "p.csv").string()));
 }
 
 TEST_F(InterfaceOutputs, KinematicsCommands) {
   const std::string robot = ds("robots/abb_irb2400/robot_with_bracket.toml");
-  const CommandRun fk =
-      redmill(tmp_.path(), {"kin", "fk", "--robot", robot, "--q-deg", "10,20,-30,40,50,60"});
-  ASSERT_EQ(fk.status, 0) << fk.err;
+  const ProgramRun fk =
+      run_redmill(tmp_.path(), {"kin", "fk", "--robot", robot, "--q-deg", "10,20,-30,40,50,60"});
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
   expect_json_documented("redmill kin fk", "result JSON", fk.out);
 
   std::string pose;
   const json fk_json = json::parse(fk.out);
   for (const auto& v : fk_json.at("pose")) pose += (pose.empty() ? "" : ",") + v.dump();
-  const CommandRun ik = redmill(tmp_.path(), {"kin", "ik", "--robot", robot, "--pose", pose});
-  ASSERT_EQ(ik.status, 0) << ik.err;
+  const ProgramRun ik = run_redmill(tmp_.path(), {"kin", "ik", "--robot", robot, "--pose", pose});
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
   expect_json_documented("redmill kin ik", "result JSON", ik.out);
-  const CommandRun unreachable = redmill(
+  const ProgramRun unreachable = run_redmill(
       tmp_.path(), {"kin", "ik", "--robot", robot, "--pose", "1,0,0,9000,0,1,0,0,0,0,1,0,0,0,0,1"});
-  ASSERT_EQ(unreachable.status, 0) << unreachable.err;
+  ASSERT_EQ(unreachable.exit_code, 0) << unreachable.err;
   expect_json_documented("redmill kin ik", "result JSON, unreachable pose", unreachable.out);
 
   for (const std::string format : {"csv", "json"}) {
-    const CommandRun sweep =
-        redmill(tmp_.path(), {"kin", "sweep", "--robot", robot, "--point", "950,0,550,0,0,1",
-                              "--gamma-step-deg", "15", "--all", "--format", format});
-    ASSERT_EQ(sweep.status, 0) << sweep.err;
+    const ProgramRun sweep =
+        run_redmill(tmp_.path(), {"kin", "sweep", "--robot", robot, "--point", "950,0,550,0,0,1",
+                                  "--gamma-step-deg", "15", "--all", "--format", format});
+    ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
     if (format == "csv") {
       expect_csv_documented("redmill kin sweep", "CSV", sweep.out);
     } else {
@@ -206,29 +186,29 @@ TEST_F(InterfaceOutputs, KinematicsCommands) {
 
 TEST_F(InterfaceOutputs, CampaignAndMapCommands) {
   const std::string campaign = ds("paper_cell/campaign.h5");
-  const CommandRun summary = redmill(tmp_.path(), {"campaign", "summary", campaign});
-  ASSERT_EQ(summary.status, 0) << summary.err;
+  const ProgramRun summary = run_redmill(tmp_.path(), {"campaign", "summary", campaign});
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
   expect_json_documented("redmill campaign summary", "summary JSON", summary.out);
 
-  const CommandRun build = redmill(tmp_.path(), {"map", "build", "--campaign", campaign,
-                                                 "--use-ground-truth", "--out", "map.h5"});
-  ASSERT_EQ(build.status, 0) << build.err;
+  const ProgramRun build = run_redmill(tmp_.path(), {"map", "build", "--campaign", campaign,
+                                                     "--use-ground-truth", "--out", "map.h5"});
+  ASSERT_EQ(build.exit_code, 0) << build.err;
   expect_json_documented("redmill map build", "standard output", build.out);
 
-  const CommandRun predict =
-      redmill(tmp_.path(), {"map", "predict", "--map", "map.h5", "--q-deg", "0,10,10,0,30,0"});
-  ASSERT_EQ(predict.status, 0) << predict.err;
+  const ProgramRun predict =
+      run_redmill(tmp_.path(), {"map", "predict", "--map", "map.h5", "--q-deg", "0,10,10,0,30,0"});
+  ASSERT_EQ(predict.exit_code, 0) << predict.err;
   expect_json_documented("redmill map predict", "result JSON", predict.out);
 
-  const CommandRun validate =
-      redmill(tmp_.path(), {"map", "validate", "--map", "map.h5", "--folds", "5"});
-  ASSERT_EQ(validate.status, 0) << validate.err;
+  const ProgramRun validate =
+      run_redmill(tmp_.path(), {"map", "validate", "--map", "map.h5", "--folds", "5"});
+  ASSERT_EQ(validate.exit_code, 0) << validate.err;
   expect_json_documented("redmill map validate", "result JSON", validate.out);
 
-  const CommandRun curve = redmill(
+  const ProgramRun curve = run_redmill(
       tmp_.path(), {"map", "gamma-plot", "--map", "map.h5", "--robot", ds("paper_cell/robot.toml"),
                     "--point-mm", "910,-65,121.2", "--gamma-step-deg", "15"});
-  ASSERT_EQ(curve.status, 0) << curve.err;
+  ASSERT_EQ(curve.exit_code, 0) << curve.err;
   expect_csv_documented("redmill map gamma-plot", "CSV", curve.out);
 
   // The optimizer on two points of the bundled cell with that map.
@@ -242,9 +222,10 @@ TEST_F(InterfaceOutputs, CampaignAndMapCommands) {
          "[material]\nkt_n_per_mm2 = 1661.8\nkr_n_per_mm2 = 1240.8\n"
          "[cut]\nmilling = \"slot\"\nspindle_rpm = 5000\naxial_depth_mm = 1.0\n"
          "feed_mm_per_min = 120\n";
-  const CommandRun optimize = redmill(tmp_.path(), {"optimize", "--job", "optimize.toml", "--out",
-                                                    "o", "--no-plots", "--threads", "1"});
-  ASSERT_EQ(optimize.status, 0) << optimize.out << optimize.err;
+  const ProgramRun optimize = run_redmill(
+      tmp_.path(),
+      {"optimize", "--job", "optimize.toml", "--out", "o", "--no-plots", "--threads", "1"});
+  ASSERT_EQ(optimize.exit_code, 0) << optimize.out << optimize.err;
   expect_json_documented("redmill optimize", "summary.json",
                          read_text_file((tmp_ / "o" / "summary.json").string()));
   expect_csv_documented("redmill optimize", "gamma_sweep.csv",
@@ -254,60 +235,61 @@ TEST_F(InterfaceOutputs, CampaignAndMapCommands) {
 }
 
 TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
-  const CommandRun generate =
-      redmill(tmp_.path(), {"campaign", "generate", "--out", "c.h5", "--cell-model", "oriented",
-                            "--triaxial", "--points", "2,7", "--gamma-step-deg", "40", "--hits",
-                            "3", "--ground-truth", "gt.json"});
-  ASSERT_EQ(generate.status, 0) << generate.err;
+  const ProgramRun generate =
+      run_redmill(tmp_.path(), {"campaign", "generate", "--out", "c.h5", "--cell-model", "oriented",
+                                "--triaxial", "--points", "2,7", "--gamma-step-deg", "40", "--hits",
+                                "3", "--ground-truth", "gt.json"});
+  ASSERT_EQ(generate.exit_code, 0) << generate.err;
   expect_json_documented("redmill campaign generate", "standard output", generate.out);
   expect_json_documented("redmill campaign generate", "ground truth",
                          read_text_file((tmp_ / "gt.json").string()));
-  const CommandRun process =
-      redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
-  ASSERT_EQ(process.status, 0) << process.err;
+  const ProgramRun process =
+      run_redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
+  ASSERT_EQ(process.exit_code, 0) << process.err;
   expect_json_documented("redmill campaign process", "report", process.out);
   EXPECT_EQ(json::parse(process.out)["oriented_mode_sets"], 6);
-  const CommandRun build = redmill(
+  const ProgramRun build = run_redmill(
       tmp_.path(), {"map", "build", "--campaign", "p.h5", "--method", "idw", "--out", "map.h5"});
-  ASSERT_EQ(build.status, 0) << build.err;
+  ASSERT_EQ(build.exit_code, 0) << build.err;
   expect_json_documented("redmill map build", "standard output", build.out);
   EXPECT_EQ(json::parse(build.out)["mode_model"], "oriented");
-  const CommandRun predict =
-      redmill(tmp_.path(), {"map", "predict", "--map", "map.h5", "--q-deg", "0,10,10,0,30,0"});
-  ASSERT_EQ(predict.status, 0) << predict.err;
+  const ProgramRun predict =
+      run_redmill(tmp_.path(), {"map", "predict", "--map", "map.h5", "--q-deg", "0,10,10,0,30,0"});
+  ASSERT_EQ(predict.exit_code, 0) << predict.err;
   expect_json_documented("redmill map predict", "result JSON", predict.out);
   EXPECT_EQ(json::parse(predict.out)["oriented_modes"].size(), 4u);
 }
 
 TEST_F(InterfaceOutputs, CampaignGenerateProcessFrfAndFit) {
-  const CommandRun generate = redmill(
+  const ProgramRun generate = run_redmill(
       tmp_.path(), {"campaign", "generate", "--out", "c.h5", "--points", "2", "--gamma-min-deg",
                     "0", "--gamma-max-deg", "0", "--hits", "3", "--ground-truth", "gt.json"});
-  ASSERT_EQ(generate.status, 0) << generate.err;
+  ASSERT_EQ(generate.exit_code, 0) << generate.err;
   expect_json_documented("redmill campaign generate", "standard output", generate.out);
   expect_json_documented("redmill campaign generate", "ground truth",
                          read_text_file((tmp_ / "gt.json").string()));
 
-  const CommandRun process =
-      redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
-  ASSERT_EQ(process.status, 0) << process.err;
+  const ProgramRun process =
+      run_redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
+  ASSERT_EQ(process.exit_code, 0) << process.err;
   expect_json_documented("redmill campaign process", "report", process.out);
 
-  const CommandRun frf =
-      redmill(tmp_.path(), {"frf", "--input", "p.h5", "--posture", "0", "--direction", "x", "--out",
-                            "frf.csv", "--report", "r.json"});
-  ASSERT_EQ(frf.status, 0) << frf.err;
+  const ProgramRun frf =
+      run_redmill(tmp_.path(), {"frf", "--input", "p.h5", "--posture", "0", "--direction", "x",
+                                "--out", "frf.csv", "--report", "r.json"});
+  ASSERT_EQ(frf.exit_code, 0) << frf.err;
   expect_json_documented("redmill frf", "report", read_text_file((tmp_ / "r.json").string()));
   expect_csv_documented("redmill frf", "FRF CSV", read_text_file((tmp_ / "frf.csv").string()));
 
-  const CommandRun fit = redmill(tmp_.path(), {"fit", "--frf", "frf.csv", "--band-hz", "150:1600"});
-  ASSERT_EQ(fit.status, 0) << fit.err;
+  const ProgramRun fit =
+      run_redmill(tmp_.path(), {"fit", "--frf", "frf.csv", "--band-hz", "150:1600"});
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
   expect_json_documented("redmill fit", "MODES.json", fit.out);
 
-  const CommandRun import =
-      redmill(tmp_.path(), {"campaign", "import", "--input",
-                            ds("pyfrf_impact_5hits/measurements_1.npy"), "--out", "i.h5"});
-  ASSERT_EQ(import.status, 0) << import.err;
+  const ProgramRun import =
+      run_redmill(tmp_.path(), {"campaign", "import", "--input",
+                                ds("pyfrf_impact_5hits/measurements_1.npy"), "--out", "i.h5"});
+  ASSERT_EQ(import.exit_code, 0) << import.err;
   expect_json_documented("redmill campaign import", "standard output", import.out);
 }
 

@@ -20,8 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-using redmill::testing::CliRun;
 using redmill::testing::describe;
+using redmill::testing::ProgramRun;
 using redmill::testing::run_redmill;
 using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
@@ -67,7 +67,7 @@ std::string header(const std::string& form, const std::string& units, double sig
 json fit(const fs::path& dir, std::vector<std::string> args) {
   args.insert(args.begin(), "fit");
   args.insert(args.end(), {"--out", "MODES.json", "--band-hz", "50:600"});
-  const CliRun r = run_redmill(dir, args);
+  const ProgramRun r = run_redmill(dir, args);
   EXPECT_EQ(r.exit_code, 0) << describe(r);
   return json::parse(slurp(dir / "MODES.json"));
 }
@@ -107,12 +107,13 @@ TEST(LinkedFiles, AnOldFileWithoutHeaderLinesTakesTheFlags) {
 TEST(LinkedFiles, AFlagContradictingTheFileIsAnErrorNamingFileAndBothValues) {
   TemporaryFolder tmp;
   write_windowed_accelerance(tmp / "A.csv", kSigma, header("accelerance", "(m/s^2)/N", kSigma));
-  const CliRun form = run_redmill(tmp.path(), {"fit", "--frf", "A.csv", "--form", "receptance"});
+  const ProgramRun form =
+      run_redmill(tmp.path(), {"fit", "--frf", "A.csv", "--form", "receptance"});
   EXPECT_EQ(form.exit_code, 2) << describe(form);
   EXPECT_NE(form.err.find("A.csv"), std::string::npos) << form.err;
   EXPECT_NE(form.err.find("accelerance"), std::string::npos) << form.err;
   EXPECT_NE(form.err.find("receptance"), std::string::npos) << form.err;
-  const CliRun decay =
+  const ProgramRun decay =
       run_redmill(tmp.path(), {"fit", "--frf", "A.csv", "--exp-window-decay-per-s", "2.5"});
   EXPECT_EQ(decay.exit_code, 2) << describe(decay);
   EXPECT_NE(decay.err.find("A.csv"), std::string::npos) << decay.err;
@@ -124,13 +125,13 @@ TEST(LinkedFiles, AFlagContradictingTheFileIsAnErrorNamingFileAndBothValues) {
 TEST(LinkedFiles, FitRefusesAFormItCannotUseInOneLine) {
   TemporaryFolder tmp;
   write_windowed_accelerance(tmp / "S.csv", 0.0, header("dynamic_stiffness", "N/m", 0.0));
-  const CliRun r = run_redmill(tmp.path(), {"fit", "--frf", "S.csv"});
+  const ProgramRun r = run_redmill(tmp.path(), {"fit", "--frf", "S.csv"});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_NE(r.err.find("S.csv"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("dynamic_stiffness"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
   write_windowed_accelerance(tmp / "U.csv", 0.0, header("accelerance", "g/N", 0.0));
-  const CliRun units = run_redmill(tmp.path(), {"fit", "--frf", "U.csv"});
+  const ProgramRun units = run_redmill(tmp.path(), {"fit", "--frf", "U.csv"});
   EXPECT_EQ(units.exit_code, 2) << describe(units);
   EXPECT_NE(units.err.find("g/N"), std::string::npos) << units.err;
 }
@@ -150,7 +151,7 @@ TEST(LinkedFiles, FrfOutputsFeedFitWithoutRetyping) {
   for (const std::string out : {"F.csv", "F.uff"}) {
     std::vector<std::string> args = frf;
     args.insert(args.end(), {"--out", out});
-    const CliRun r = run_redmill(tmp.path(), args);
+    const ProgramRun r = run_redmill(tmp.path(), args);
     ASSERT_EQ(r.exit_code, 0) << describe(r);
   }
   const double decay = json::parse(slurp(tmp / "r.json")).at("exp_window_decay_per_s");
@@ -169,7 +170,7 @@ TEST(LinkedFiles, FrfOutputsFeedFitWithoutRetyping) {
   const auto run_fit = [&](std::vector<std::string> args) {
     args.insert(args.begin(), "fit");
     args.insert(args.end(), {"--out", "M.json", "--band-hz", "150:1600", "--no-refine"});
-    const CliRun r = run_redmill(tmp.path(), args);
+    const ProgramRun r = run_redmill(tmp.path(), args);
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     return json::parse(slurp(tmp / "M.json"));
   };
@@ -253,7 +254,7 @@ TEST(LinkedFiles, FitModesFileDrivesALobesJobAsTypedModesDo) {
   TemporaryFolder tmp;
   write_driving_points(tmp.path());
   fs::create_directories(tmp / "fit");
-  const CliRun r =
+  const ProgramRun r =
       run_redmill(tmp.path(), {"fit", "--frf", "Hxx.csv", "--frf", "Hyy.csv", "--dof", "x:x",
                                "--dof", "y:y", "--out", "fit/MODES.json", "--band-hz", "50:600"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
@@ -275,17 +276,17 @@ TEST(LinkedFiles, FitModesFileDrivesALobesJobAsTypedModesDo) {
   fs::create_directories(tmp / "jobs");
   write_file(tmp / "jobs/by_file.toml", "modes_file = \"../fit/MODES.json\"\n" + std::string(kCut));
   write_file(tmp / "jobs/typed.toml", std::string(kCut) + typed_modes(modes));
-  const CliRun by_file =
+  const ProgramRun by_file =
       run_redmill(tmp.path(), {"lobes", "--job", "jobs/by_file.toml", "--out", "a.csv"});
   ASSERT_EQ(by_file.exit_code, 0) << describe(by_file);
-  const CliRun typed =
+  const ProgramRun typed =
       run_redmill(tmp.path(), {"lobes", "--job", "jobs/typed.toml", "--out", "b.csv"});
   ASSERT_EQ(typed.exit_code, 0) << describe(typed);
   EXPECT_EQ(slurp(tmp / "a.csv"), slurp(tmp / "b.csv"));
   // stability and dri take it too.
   for (const char* command : {"stability", "dri"}) {
-    const CliRun a = run_redmill(tmp.path(), {command, "--job", "jobs/by_file.toml"});
-    const CliRun b = run_redmill(tmp.path(), {command, "--job", "jobs/typed.toml"});
+    const ProgramRun a = run_redmill(tmp.path(), {command, "--job", "jobs/by_file.toml"});
+    const ProgramRun b = run_redmill(tmp.path(), {command, "--job", "jobs/typed.toml"});
     ASSERT_EQ(a.exit_code, 0) << command << describe(a);
     json ja = json::parse(a.out), jb = json::parse(b.out);
     if (std::string(command) == "dri") {
@@ -317,7 +318,7 @@ TEST(LinkedFiles, ModesFileErrorsNameTheJobAndTheFile) {
       {"missing.toml", {"missing.toml", "nowhere.json"}},
   };
   for (const auto& [job, expected] : cases) {
-    const CliRun r = run_redmill(tmp.path(), {"lobes", "--job", job, "--out", "l.csv"});
+    const ProgramRun r = run_redmill(tmp.path(), {"lobes", "--job", job, "--out", "l.csv"});
     EXPECT_EQ(r.exit_code, 2) << job << describe(r);
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
     for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << r.err;
@@ -413,10 +414,11 @@ TEST(LinkedFiles, LobesFromMeasuredFrfsMatchTheModalModelTheyWereSampledFrom) {
   write_tool_frf(tmp / "Hy.csv", kToolY, "receptance", 0);
   write_tool_frf(tmp / "Ax.csv", kToolX, "accelerance", 2);
   write_tool_frf(tmp / "Ay.csv", kToolY, "accelerance", 2);
-  const CliRun modal = run_redmill(tmp.path(), {"lobes", "--job", "modal.toml", "--out", "m.csv"});
+  const ProgramRun modal =
+      run_redmill(tmp.path(), {"lobes", "--job", "modal.toml", "--out", "m.csv"});
   ASSERT_EQ(modal.exit_code, 0) << describe(modal);
-  const CliRun frf = run_redmill(tmp.path(), {"lobes", "--job", "frf.toml", "--frf-x", "Hx.csv",
-                                              "--frf-y", "Hy.csv", "--out", "f.csv"});
+  const ProgramRun frf = run_redmill(tmp.path(), {"lobes", "--job", "frf.toml", "--frf-x", "Hx.csv",
+                                                  "--frf-y", "Hy.csv", "--out", "f.csv"});
   ASSERT_EQ(frf.exit_code, 0) << describe(frf);
   const std::string f_csv = slurp(tmp / "f.csv");
   EXPECT_EQ(
@@ -437,15 +439,15 @@ TEST(LinkedFiles, LobesFromMeasuredFrfsMatchTheModalModelTheyWereSampledFrom) {
                   column(slurp(tmp / "m.csv"), "zero_order_chatter_hz")[at],
               1.0, 0.01);
   // Accelerance files that say so are converted: the same lobes.
-  const CliRun acc = run_redmill(tmp.path(), {"lobes", "--job", "frf.toml", "--frf-x", "Ax.csv",
-                                              "--frf-y", "Ay.csv", "--out", "a.csv"});
+  const ProgramRun acc = run_redmill(tmp.path(), {"lobes", "--job", "frf.toml", "--frf-x", "Ax.csv",
+                                                  "--frf-y", "Ay.csv", "--out", "a.csv"});
   ASSERT_EQ(acc.exit_code, 0) << describe(acc);
   const auto by_accelerance = column(slurp(tmp / "a.csv"), "zero_order_depth_mm");
   for (std::size_t i = 0; i < by_frf.size(); ++i) {
     EXPECT_NEAR(by_accelerance[i] / by_frf[i], 1.0, 1e-6) << "speed " << i;
   }
   // One source of dynamics: a job with modes and FRFs is refused.
-  const CliRun both = run_redmill(
+  const ProgramRun both = run_redmill(
       tmp.path(), {"lobes", "--job", "modal.toml", "--frf-x", "Hx.csv", "--out", "b.csv"});
   EXPECT_EQ(both.exit_code, 2) << describe(both);
   EXPECT_NE(both.err.find("modal.toml"), std::string::npos) << both.err;
@@ -471,7 +473,7 @@ TEST(LinkedFiles, DriConvertsAStatedAcceleranceAndSaysWhichDynamicsItUsed) {
   write_tool_frf(tmp / "Ay.csv", kToolY, "accelerance", 2);
   const auto dri = [&](std::vector<std::string> args) {
     args.insert(args.begin(), "dri");
-    const CliRun r = run_redmill(tmp.path(), args);
+    const ProgramRun r = run_redmill(tmp.path(), args);
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     return std::pair{json::parse(r.out), r.err};
   };

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "tests/support/test_support.hpp"
-#include "tests/tools/cli_run.hpp"
+#include "tests/tools/cli_support.hpp"
 
 namespace redmill::testing {
 namespace {
@@ -15,7 +15,7 @@ namespace {
 TEST(MapRobotCli, AnIrb2400MapOnAKr6JobIsRefusedNamingBothRobots) {
   TemporaryFolder tmp;
   const auto datasets = datasets_dir();
-  const CliResult build = run_redmill(
+  const ProgramRun build = run_redmill(
       tmp.path(), {"map", "build", "--campaign", (datasets / "paper_cell" / "campaign.h5").string(),
                    "--out", "irb.h5", "--method", "idw", "--use-ground-truth"});
   ASSERT_EQ(build.exit_code, 0) << build.err;
@@ -31,7 +31,7 @@ TEST(MapRobotCli, AnIrb2400MapOnAKr6JobIsRefusedNamingBothRobots) {
       << "\"\nmap = \"irb.h5\"\n[path]\ncl_file = \"path.csv\"\n[tool]\nteeth = 3\ndiameter_mm = "
          "6.0\n[material]\nkt_n_per_mm2 = 1661.8\nkr_n_per_mm2 = 1240.8\n[cut]\nmilling = "
          "\"slot\"\nspindle_rpm = 5000\naxial_depth_mm = 1.0\nfeed_mm_per_min = 120\n";
-  const CliResult r =
+  const ProgramRun r =
       run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "o", "--no-plots"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

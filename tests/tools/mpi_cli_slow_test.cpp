@@ -168,7 +168,7 @@ TEST(MpiCli, PlacementOverTwoRanksWritesTheFilesOfASingleProcess) {
 TEST(MpiCli, ErrorsAreOneLineFromRankZeroAndExitTwoOnEveryRank) {
   SKIP_WITHOUT_MPI();
   TemporaryFolder tmp;
-  const auto expect_one_line = [](const CliRun& r, const std::string& says) {
+  const auto expect_one_line = [](const ProgramRun& r, const std::string& says) {
     EXPECT_EQ(r.exit_code, 2) << describe(r);
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
     EXPECT_NE(r.err.find(says), std::string::npos) << r.err;

@@ -35,17 +35,17 @@ TEST(MpiCli, ABuildWithoutMpiRefusesToRunAsSeveralRanks) {
   TemporaryFolder tmp;
   const std::vector<std::string> args{"kin", "--help"};
   const auto rank0 =
-      run_redmill(tmp.path(), args, {"OMPI_COMM_WORLD_SIZE=2", "OMPI_COMM_WORLD_RANK=0"});
+      run_redmill(tmp.path(), args, {.env = {"OMPI_COMM_WORLD_SIZE=2", "OMPI_COMM_WORLD_RANK=0"}});
   EXPECT_EQ(rank0.exit_code, 2) << describe(rank0);
   EXPECT_EQ(rank0.err.find('\n'), rank0.err.size() - 1) << "one line: " << rank0.err;
   EXPECT_NE(rank0.err.find("built without MPI support"), std::string::npos) << rank0.err;
   EXPECT_TRUE(rank0.out.empty()) << rank0.out;
   const auto rank1 =
-      run_redmill(tmp.path(), args, {"OMPI_COMM_WORLD_SIZE=2", "OMPI_COMM_WORLD_RANK=1"});
+      run_redmill(tmp.path(), args, {.env = {"OMPI_COMM_WORLD_SIZE=2", "OMPI_COMM_WORLD_RANK=1"}});
   EXPECT_EQ(rank1.exit_code, 2) << describe(rank1);
   EXPECT_TRUE(rank1.err.empty() && rank1.out.empty()) << describe(rank1);
   // One process under a launcher has nothing to share: it runs.
-  const auto alone = run_redmill(tmp.path(), args, {"OMPI_COMM_WORLD_SIZE=1"});
+  const auto alone = run_redmill(tmp.path(), args, {.env = {"OMPI_COMM_WORLD_SIZE=1"}});
   EXPECT_EQ(alone.exit_code, 0) << describe(alone);
 }
 

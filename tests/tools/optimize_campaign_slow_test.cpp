@@ -3,19 +3,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <fstream>
 #include <string>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tools/example_runner.hpp"
 
 namespace redmill::testing {
 namespace {
-
-int run(const std::string& command, const std::filesystem::path& log) {
-  return std::system((command + " > '" + log.string() + "' 2>&1").c_str());
-}
 
 std::string optimize_with_campaign(const TemporaryFolder& tmp, const std::string& name,
                                    const std::filesystem::path& campaign) {
@@ -30,10 +26,10 @@ std::string optimize_with_campaign(const TemporaryFolder& tmp, const std::string
            "step_deg = 40\n";
   }
   const auto out = tmp / name;
-  const int rc = run(std::string("'") + REDMILL_EXE + "' optimize --no-plots --job '" +
-                         (tmp / (name + ".toml")).string() + "' --out '" + out.string() + "'",
-                     tmp / (name + ".log"));
-  EXPECT_EQ(rc, 0) << read_text(tmp / (name + ".log"));
+  const auto optimized =
+      run_redmill(tmp.path(), {"optimize", "--no-plots", "--job", (tmp / (name + ".toml")).string(),
+                               "--out", out.string()});
+  EXPECT_EQ(optimized.exit_code, 0) << describe(optimized);
   const auto summary = nlohmann::json::parse(read_text(out / "summary.json"), nullptr, false);
   EXPECT_TRUE(summary.is_object());
   return summary.is_object() ? summary.value("map_source", std::string()) : std::string();
@@ -42,12 +38,10 @@ std::string optimize_with_campaign(const TemporaryFolder& tmp, const std::string
 TEST(OptimizeCampaign, ProcessedCampaignIsUsedAsProcessedAndARawOneIsProcessed) {
   TemporaryFolder tmp;
   const auto raw = datasets_dir() / "paper_cell" / "campaign.h5";
-  ASSERT_EQ(run(std::string("'") + REDMILL_EXE + "' campaign process '" + raw.string() +
-                    "' --band-hz 100:1500 --out '" + (tmp / "processed.h5").string() +
-                    "' --report '" + (tmp / "process.json").string() + "'",
-                tmp / "process.log"),
-            0)
-      << read_text(tmp / "process.log");
+  const auto processed_run = run_redmill(
+      tmp.path(), {"campaign", "process", raw.string(), "--band-hz", "100:1500", "--out",
+                   (tmp / "processed.h5").string(), "--report", (tmp / "process.json").string()});
+  ASSERT_EQ(processed_run.exit_code, 0) << describe(processed_run);
 
   const std::string processed = optimize_with_campaign(tmp, "processed", tmp / "processed.h5");
   EXPECT_NE(processed.find("stored modes (made with estimator H1"), std::string::npos) << processed;

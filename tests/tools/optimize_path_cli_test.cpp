@@ -43,7 +43,7 @@ TEST(OptimizePathCli, RapidFedratAndSourceLinesReachThePlan) {
   write_file(tmp / "job.toml", job_text("slots.cl", 10.0));
   write_file(tmp / "fine.toml", job_text("slots.cl", 5.0));
   for (const char* job : {"job.toml", "fine.toml"}) {
-    const CliRun run =
+    const ProgramRun run =
         run_redmill(tmp.path(), {"optimize", "--job", job, "--out", std::string("out_") + job});
     ASSERT_EQ(run.exit_code, 0) << describe(run);
   }
@@ -102,7 +102,8 @@ TEST(OptimizePathCli, PathWithoutAFeedDirectionIsAOneLineErrorNamingTheLine) {
     const std::string name = c.expected.substr(0, c.expected.find(':'));
     write_file(tmp / name, c.text);
     write_file(tmp / "job.toml", job_text(name, 10.0));
-    const CliRun run = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
+    const ProgramRun run =
+        run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
     EXPECT_EQ(run.exit_code, 2) << describe(run);
     EXPECT_NE(run.err.find(c.expected), std::string::npos) << run.err;
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;

@@ -26,7 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using redmill::testing::CliRun;
 using redmill::testing::csv_rows;
 using redmill::testing::datasets_dir;
 using redmill::testing::describe;
@@ -34,6 +33,8 @@ using redmill::testing::have_gnuplot;
 using redmill::testing::kDepthCapMm;
 using redmill::testing::kModes;
 using redmill::testing::kStabilityJob;
+using redmill::testing::ProgramRun;
+using redmill::testing::run_program;
 using redmill::testing::run_redmill;
 using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
@@ -63,7 +64,7 @@ class OutputFiles : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new TemporaryFolder;
-    runs_ = new std::map<std::string, CliRun>;
+    runs_ = new std::map<std::string, ProgramRun>;
     const fs::path dir = folder_->path();
     write_file(dir / "job.toml", std::string(kStabilityJob) + kModes);
     write_two_mode_frf(dir / "two_modes.csv");
@@ -111,12 +112,12 @@ class OutputFiles : public ::testing::Test {
     delete folder_;
   }
   static const fs::path& dir() { return folder_->path(); }
-  static const CliRun& run(const std::string& name) { return runs_->at(name); }
+  static const ProgramRun& run(const std::string& name) { return runs_->at(name); }
   static TemporaryFolder* folder_;
-  static std::map<std::string, CliRun>* runs_;
+  static std::map<std::string, ProgramRun>* runs_;
 };
 TemporaryFolder* OutputFiles::folder_ = nullptr;
-std::map<std::string, CliRun>* OutputFiles::runs_ = nullptr;
+std::map<std::string, ProgramRun>* OutputFiles::runs_ = nullptr;
 
 const std::vector<std::string> kCommands = {"lobes",      "dri", "frf",      "fit",     "map",
                                             "gamma-plot", "kin", "kin-json", "optimize"};
@@ -170,9 +171,9 @@ TEST_F(OutputFiles, EveryPlotIsDrawnAndItsScriptRedrawsIt) {
     EXPECT_GT(size, 1000u) << path;
     // The user's restyle loop: gnuplot IMAGE.gp in the image's folder writes IMAGE again.
     fs::remove(path);
-    const std::string command = "cd '" + path.parent_path().string() + "' && gnuplot '" +
-                                path.filename().string() + ".gp' > /dev/null 2>&1";
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    const auto redraw =
+        run_program(path.parent_path(), "gnuplot", {path.filename().string() + ".gp"});
+    EXPECT_EQ(redraw.exit_code, 0) << path << ".gp: " << describe(redraw);
     ASSERT_TRUE(fs::exists(path)) << path;
     EXPECT_GT(fs::file_size(path), size / 2) << path;
   }

@@ -15,12 +15,12 @@
 namespace {
 
 namespace fs = std::filesystem;
-using redmill::testing::CliRun;
 using redmill::testing::csv_rows;
 using redmill::testing::describe;
 using redmill::testing::kDepthCapMm;
 using redmill::testing::kModes;
 using redmill::testing::kStabilityJob;
+using redmill::testing::ProgramRun;
 using redmill::testing::run_redmill;
 using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
@@ -32,9 +32,9 @@ TEST(PlotFiles, LobesPlotLeavesOutTheDepthCapAndClipsTheZeroOrderCurve) {
   TemporaryFolder tmp;
   write_file(tmp / "job.toml", std::string(kStabilityJob) + kModes);
   // Without gnuplot on PATH: the data and the script are written all the same.
-  const CliRun r = run_redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"lobes", "--job", "job.toml", "--out", "lobes.csv", "--plot", "lobes.png"},
-      {"PATH=" + (tmp / "no-such-folder").string()});
+      {.env = {"PATH=" + (tmp / "no-such-folder").string()}});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const fs::path dir = tmp.path();
   const auto table = csv_rows(slurp(dir / "lobes.csv"));
@@ -80,9 +80,9 @@ TEST(PlotFiles, LobesPlotLeavesOutTheDepthCapAndClipsTheZeroOrderCurve) {
 TEST(PlotFiles, WithoutGnuplotTheMainOutputIsWrittenAndThePlotSkippedWithANote) {
   TemporaryFolder tmp;
   write_file(tmp / "job.toml", std::string(kStabilityJob) + kModes);
-  const CliRun r = run_redmill(
+  const ProgramRun r = run_redmill(
       tmp.path(), {"lobes", "--job", "job.toml", "--out", "lobes.csv", "--plot", "lobes.png"},
-      {"PATH=" + (tmp / "no-such-folder").string()});
+      {.env = {"PATH=" + (tmp / "no-such-folder").string()}});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_TRUE(fs::exists(tmp / "lobes.csv"));
   EXPECT_TRUE(fs::exists(tmp / "lobes.png.dat"));
@@ -90,7 +90,7 @@ TEST(PlotFiles, WithoutGnuplotTheMainOutputIsWrittenAndThePlotSkippedWithANote) 
   EXPECT_FALSE(fs::exists(tmp / "lobes.png"));
   EXPECT_NE(r.err.find("gnuplot is not installed"), std::string::npos) << r.err;
   // A wrong extension is an error before any computing, with or without gnuplot.
-  const CliRun bad = run_redmill(
+  const ProgramRun bad = run_redmill(
       tmp.path(), {"lobes", "--job", "job.toml", "--out", "x.csv", "--plot", "lobes.jpg"});
   EXPECT_EQ(bad.exit_code, 2) << describe(bad);
   EXPECT_NE(bad.err.find("lobes.jpg"), std::string::npos) << bad.err;
