@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled data, from a fresh Debian 12 machine: installs the packages, builds
 # redmill, and runs the gamma optimizer on the bundled SYNTHETIC paper-like cell
-# (datasets/paper_cell: campaign processed on the fly -> posture map -> gamma* at the 15 points).
+# (datasets/paper_cell: the oriented triaxial campaign processed on the fly -> posture map of
+# modes with shapes -> gamma* along the APT slots of slots.apt, at the 15 points they cut).
 # Usage: bash scripts/demo.sh [OUTPUT_DIR]      (default: out/)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
 
 #include "cellsim/paper_campaign.hpp"
 #include "fitting/campaign_processing.hpp"
@@ -106,6 +110,29 @@ TEST(OrientedCampaignRecovery, BundledCampaignRecoversEveryPosturesTruth) {
   ASSERT_EQ(c.oriented_modes.size(), c.postures.size())
       << (processed->shape_failures.empty() ? std::string()
                                             : processed->shape_failures.front().summary.message);
+  // Exactly the planted bad hits are rejected, on all three channels (ground_truth.json lists
+  // them by posture, direction and hit).
+  std::ifstream truth_file(testing::datasets_dir() / "paper_cell" / "ground_truth.json");
+  const auto truth_json = nlohmann::json::parse(truth_file, nullptr, false);
+  ASSERT_FALSE(truth_json.is_discarded());
+  std::set<std::tuple<int, std::string, int>> planted;
+  for (const auto& b : truth_json.at("planted_bad_hits")) {
+    planted.insert({b.at("posture_index").get<int>(), b.at("direction").get<std::string>(),
+                    b.at("hit_index").get<int>()});
+  }
+  ASSERT_EQ(planted.size(), 54u);
+  ASSERT_EQ(c.hit_assessments.size(), c.records.size());
+  int rejected = 0;
+  for (std::size_t k = 0; k < c.records.size(); ++k) {
+    const ImpactRecord& r = c.records[k];
+    const bool bad = planted.count({r.posture_index, std::string(to_string(r.excitation_direction)),
+                                    r.hit_index}) == 1;
+    EXPECT_EQ(!c.hit_assessments[k].accepted, bad)
+        << "record " << k << " (posture " << r.posture_index << ", hit " << r.hit_index
+        << "): " << c.hit_assessments[k].reason;
+    rejected += c.hit_assessments[k].accepted ? 0 : 1;
+  }
+  EXPECT_EQ(rejected, 3 * 54);
   const PaperCell cell = bundled_paper_cell();
   Worst worst;
   for (std::size_t p = 0; p < c.postures.size(); ++p) {

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -64,9 +65,11 @@ inline void expect_finite_csv(const std::string& text, const std::string& where)
   EXPECT_GT(numbers, 0) << where << " holds no number";
 }
 
-// Runs examples/<name>/run.sh into a fresh folder and checks `outputs` (relative to it).
+// Runs examples/<name>/run.sh into a fresh folder and checks `outputs` (relative to it), then
+// `check` (when given) on the folder.
 inline void run_example(const std::string& name, const std::vector<std::string>& outputs,
-                        bool allow_null = false) {
+                        bool allow_null = false,
+                        const std::function<void(const std::filesystem::path&)>& check = {}) {
   TemporaryFolder logs, out;
   const auto script = source_dir() / "examples" / name / "run.sh";
   ASSERT_TRUE(std::filesystem::exists(script)) << script;
@@ -90,6 +93,7 @@ inline void run_example(const std::string& name, const std::vector<std::string>&
       EXPECT_FALSE(text.empty()) << file;
     }
   }
+  if (check) check(out.path());
 }
 
 }  // namespace redmill::testing
