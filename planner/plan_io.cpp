@@ -222,6 +222,9 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
       if (point.removed[k] > 0) active[to_string(static_cast<Constraint>(k))] = point.removed[k];
     }
     entry["active_constraints"] = active;
+    // A point reached by RAPID does not cut: its dynamics keys are left out, not null.
+    const bool cuts = path[point.point].cutting();
+    entry["rapid"] = !cuts;
     const GammaCandidate* zero = point.gamma_zero >= 0 ? &row[point.gamma_zero] : nullptr;
     entry["objective_at_gamma0"] = json_number(zero && zero->feasible() ? zero->objective : kNan);
     entry["dri_um_at_gamma0"] = json_number(zero ? dri_of(*zero) : kNan);
@@ -253,6 +256,13 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
       entry["improvement_over_gamma0_percent"] = json_number(improvement);
     } else {
       entry["best_gamma_deg"] = nullptr;
+    }
+    if (!cuts) {
+      for (const char* key :
+           {"dri_um_at_gamma0", "spectral_radius_at_gamma0", "dri_um", "spectral_radius",
+            "stability_margin", "improvement_over_gamma0_percent"}) {
+        entry.erase(key);
+      }
     }
     per_point.push_back(entry);
   }

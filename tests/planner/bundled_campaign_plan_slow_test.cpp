@@ -1,6 +1,7 @@
-// End to end on the bundled SYNTHETIC campaign (datasets/paper_cell/campaign.h5): records ->
-// FRFs -> modes (fitting::process_campaign, default options) -> IDW map (power 1, all samples,
-// as the paper) -> gamma plan over the 15 points of Table 1, gamma -45..45 by 5 deg, Table 2's cut.
+// End to end on the bundled SYNTHETIC campaign (datasets/paper_cell/campaign.h5, the oriented
+// triaxial cell): records -> FRFs -> modes with shapes (fitting::process_campaign, default options)
+// -> IDW map (power 1, all samples, as the paper) -> gamma plan over the 15 points of Table 1,
+// gamma -45..45 by 5 deg, Table 2's cut.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,23 +31,20 @@ TEST(BundledCampaignPlan, ProcessedCampaignMapGivesStableLowestObjectivePlans) {
                                        : processed->failures.front().summary.message);
   EXPECT_EQ(processed->mode_sets, 2 * campaign->postures.size());
 
-  // The identified first modes agree with the campaign's ground truth.
+  // The identified first modes (with shapes: the bundled campaign is the oriented triaxial cell)
+  // agree with the campaign's ground truth.
+  ASSERT_EQ(campaign->oriented_modes.size(), campaign->postures.size());
   double worst_f = 0.0, worst_k = 0.0;
-  for (const auto& identified : campaign->modes) {
-    const PostureModes* truth = nullptr;
-    for (const auto& t : campaign->ground_truth) {
-      if (t.posture_index == identified.posture_index && t.direction == identified.direction) {
-        truth = &t;
-      }
-    }
-    ASSERT_NE(truth, nullptr);
+  for (const auto& identified : campaign->oriented_modes) {
+    const auto& truth = campaign->oriented_ground_truth.at(identified.posture_index).modes;
     ASSERT_FALSE(identified.modes.empty());
-    const Mode& t = truth->modes.front();
-    const Mode* best = &identified.modes.front();
+    ASSERT_FALSE(truth.empty());
+    const Mode& t = truth.front().mode;
+    const Mode* best = &identified.modes.front().mode;
     for (const auto& m : identified.modes) {
-      if (std::abs(m.natural_frequency_hz - t.natural_frequency_hz) <
+      if (std::abs(m.mode.natural_frequency_hz - t.natural_frequency_hz) <
           std::abs(best->natural_frequency_hz - t.natural_frequency_hz)) {
-        best = &m;
+        best = &m.mode;
       }
     }
     worst_f = std::max(worst_f, std::abs(best->natural_frequency_hz / t.natural_frequency_hz - 1));

@@ -1,12 +1,15 @@
-// The map `redmill optimize` builds from the bundled SYNTHETIC campaign (map_method = "auto"):
-// chosen by cross-validation, and against the cell's dense ground truth (cellsim) smooth between
-// the 10 deg gamma samples, where the paper's IDW (power 1, all samples) makes a sawtooth.
+// The map `redmill optimize` builds from a SYNTHETIC campaign (map_method = "auto"): chosen by
+// cross-validation, and against the cell's dense ground truth (cellsim) smooth between the 10 deg
+// gamma samples, where the paper's IDW (power 1, all samples) makes a sawtooth. On the DIAGONAL
+// cell's campaign (`campaign generate --cell-model diagonal`, the bundled one's seed and grid,
+// generated here): its per-direction k_y has a dense truth to compare with.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "cellsim/paper_campaign.hpp"
 #include "cellsim/paper_cell.hpp"
 #include "fitting/campaign_processing.hpp"
 #include "modal/campaign_io.hpp"
@@ -48,7 +51,12 @@ CurveError curve_error(const idw::PostureMap& map, const cellsim::PaperCell& cel
 }
 
 TEST(CampaignMapChoice, BundledCampaignMapIsChosenByCvAndSmoothBetweenSamples) {
-  const auto file = testing::datasets_dir() / "paper_cell" / "campaign.h5";
+  const auto generated =
+      cellsim::generate_paper_campaign(cellsim::paper_cell(), cellsim::PaperCampaignOptions{});
+  ASSERT_TRUE(generated.has_value()) << generated.error().message;
+  testing::TemporaryFolder folder;
+  const auto file = folder / "diagonal.h5";
+  ASSERT_TRUE(write_campaign(file, generated->campaign).has_value());
   auto campaign = read_campaign(file);
   ASSERT_TRUE(campaign.has_value()) << campaign.error().message;
   auto processed = fitting::process_campaign(*campaign, fitting::CampaignProcessOptions{});

@@ -33,8 +33,10 @@ TEST(ExportDemo, BundledDemoExportsRapidAndKrl) {
   const auto krl =
       redmill::testing::read_krl(slurp(tmp / "demo_cut.src"), slurp(tmp / "demo_cut.dat"));
   for (const auto* program : {&rapid, &krl}) {
-    ASSERT_EQ(program->moves.size(), 15u);  // the 15 points of the bundled path
-    EXPECT_EQ(program->targets.size(), 15u);
+    // The 30 points of the bundled path (slots.apt): the 15 slot points and the RAPID approach
+    // and retract moves between slots, which the robot makes too.
+    ASSERT_EQ(program->moves.size(), 30u);
+    EXPECT_EQ(program->targets.size(), 30u);
     EXPECT_EQ(program->joint_targets_deg.size(), 1u);  // the safe joint move to point 1
   }
   // The feed of the bundled job: 3 teeth x 0.008 mm x 5000 rpm / 60 = 2 mm/s.
