@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -16,33 +17,12 @@ namespace {
 namespace fs = std::filesystem;
 using redmill::testing::TemporaryFolder;
 
-const char* kLobesJob = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-feed_per_tooth_mm = 0.008
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[lobes]
-rpm_min = 4000
-rpm_max = 16000
-depth_max_mm = 8.0
-rpm_points = 1000000
-[dri]
-revolutions = 5000
-)";
+constexpr const char* kCut =
+    "feed_per_tooth_mm = 0.008\nspindle_rpm = 5000\naxial_depth_mm = 1.0\n";
+const std::string kLobesJob = two_mode_job(kCut,
+                                           "[lobes]\nrpm_min = 4000\nrpm_max = 16000\n"
+                                           "depth_max_mm = 8.0\nrpm_points = 1000000\n"
+                                           "[dri]\nrevolutions = 5000\n");
 
 void expect_capped(const ProgramRun& r, const std::string& named, const std::string& limit) {
   EXPECT_EQ(r.signal, 0) << describe(r);
@@ -115,8 +95,7 @@ TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
 // every command that reaches the SDM; a single quick Krylov solve at many steps still runs.
 TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   TemporaryFolder dir;
-  const std::string two_modes = kLobesJob;
-  const std::string cut = two_modes.substr(0, two_modes.find("[lobes]"));
+  const std::string cut = two_mode_job(kCut);
   write_text(dir / "dense.toml", cut + "[sdm]\nsteps = 3000\nsolver = \"dense\"\n");
   for (const std::string command : {"stability", "dri"}) {
     const ProgramRun r =
@@ -157,8 +136,7 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   const fs::path cell = redmill::testing::datasets_dir() / "paper_cell";
   write_text(dir / "opt.toml", "robot = \"" + (cell / "robot.toml").string() +
                                    "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
-                                   (cell / "slots.csv").string() + "\"\n" +
-                                   cut.substr(0, cut.find("[[modes.x]]")) +
+                                   (cell / "slots.csv").string() + "\"\n" + slot_cut(kCut) +
                                    "[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = 10\n"
                                    "[sdm]\nsteps = 20000\n");
   expect_capped(run_redmill(dir.path(), {"optimize", "--job", "opt.toml", "--out", "o"}),

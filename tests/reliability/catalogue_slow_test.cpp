@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -30,33 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 using redmill::testing::TemporaryFolder;
 
-constexpr const char* kJob = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-radial_depth_mm = 6.0
-spindle_rpm = 5000
-axial_depth_mm = 0.2
-feed_per_tooth_mm = 0.008
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[lobes]
-rpm_min = 4000
-rpm_max = 8000
-rpm_points = 4
-depth_max_mm = 2.0
-)";
+constexpr const char* kCut =
+    "radial_depth_mm = 6.0\nspindle_rpm = 5000\naxial_depth_mm = 0.2\nfeed_per_tooth_mm = 0.008\n";
+const std::string kJob = two_mode_job(
+    kCut, "[lobes]\nrpm_min = 4000\nrpm_max = 8000\nrpm_points = 4\ndepth_max_mm = 2.0\n");
 
 enum class Verdict { kHandled, kCrash, kHang, kDataLoss, kNonsense, kMisleading };
 const char* to_string(Verdict v) {
@@ -222,8 +200,7 @@ TEST(Catalogue, EveryCaseIsHandled) {
   }
   write_text(d / "hit.csv", hit);
   const std::string opt_job = "robot = \"" + robot + "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
-                              slots + "\"\n" +
-                              std::string(kJob).substr(0, std::string(kJob).find("[[modes.x]]")) +
+                              slots + "\"\n" + slot_cut(kCut) +
                               "[gamma]\nmin_deg = -20\nmax_deg = 20\nstep_deg = 10\n";
   write_text(d / "opt.toml", opt_job);
   ASSERT_EQ(

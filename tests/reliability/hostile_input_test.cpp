@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -13,31 +14,9 @@ namespace {
 
 using redmill::testing::TemporaryFolder;
 
-const char* kJob = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-radial_depth_mm = 6.0
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_per_tooth_mm = 0.008
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[sdm]
-order = 1
-steps = 40
-)";
+const std::string kJob = two_mode_job(
+    "radial_depth_mm = 6.0\nspindle_rpm = 5000\naxial_depth_mm = 1.0\nfeed_per_tooth_mm = 0.008\n",
+    "[sdm]\norder = 1\nsteps = 40\n");
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);

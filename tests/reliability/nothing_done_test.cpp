@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -176,26 +177,8 @@ TEST(NothingDone, MapPredictRefusesNanAndAHugeIdwPowerIsTheNearestSample) {
 
 TEST(NothingDone, HugeFeedRateIsRefused) {
   TemporaryFolder dir;
-  write_text(dir / "job.toml", R"([tool]
-teeth = 3
-diameter_mm = 6.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_mm_per_min = 1e300
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-)");
+  write_text(dir / "job.toml",
+             two_mode_job("spindle_rpm = 5000\naxial_depth_mm = 1.0\nfeed_mm_per_min = 1e300\n"));
   for (const char* command : {"stability", "dri"}) {
     const ProgramRun r = run_redmill(dir.path(), {command, "--job", "job.toml"});
     SCOPED_TRACE(command);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -18,20 +19,10 @@ namespace fs = std::filesystem;
 using redmill::testing::datasets_dir;
 using redmill::testing::TemporaryFolder;
 
-const char* kJob = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-radial_depth_mm = 6.0
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_per_tooth_mm = 0.008
-[sdm]
+const std::string kJob = slot_cut(
+                             "radial_depth_mm = 6.0\nspindle_rpm = 5000\naxial_depth_mm = "
+                             "1.0\nfeed_per_tooth_mm = 0.008\n") +
+                         R"([sdm]
 order = 1
 steps = 20
 [path]

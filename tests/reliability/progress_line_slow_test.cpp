@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -13,30 +14,10 @@ namespace {
 TEST(ProgressLines, ALongLobeRunPrintsProgressLinesOutsideATerminal) {
   redmill::testing::TemporaryFolder dir;
   // About 15 s of work at 3 ms per spindle speed: more than the 5 s between progress lines.
-  write_text(dir / "job.toml", R"([tool]
-teeth = 3
-diameter_mm = 6.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-feed_per_tooth_mm = 0.008
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[lobes]
-rpm_min = 4000
-rpm_max = 16000
-depth_max_mm = 8.0
-rpm_points = 5000
-threads = 1
-)");
+  write_text(dir / "job.toml",
+             two_mode_job("feed_per_tooth_mm = 0.008\n",
+                          "[lobes]\nrpm_min = 4000\nrpm_max = 16000\n"
+                          "depth_max_mm = 8.0\nrpm_points = 5000\nthreads = 1\n"));
   const ProgramRun r = run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("redmill: lobes: "), std::string::npos) << r.err;
@@ -48,26 +29,8 @@ threads = 1
 // its gamma values.
 TEST(ProgressLines, LongStabilityDriAndGammaPlotRunsPrintProgressLines) {
   redmill::testing::TemporaryFolder dir;
-  const std::string job = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-feed_per_tooth_mm = 0.008
-spindle_rpm = 5000
-axial_depth_mm = 0.2
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-)";
+  const std::string job =
+      two_mode_job("feed_per_tooth_mm = 0.008\nspindle_rpm = 5000\naxial_depth_mm = 0.2\n");
   // A dense solve of 300 steps: about 8 s.
   write_text(dir / "dense.toml", job + "[sdm]\nsteps = 300\nsolver = \"dense\"\n");
   const ProgramRun solve = run_redmill(dir.path(), {"stability", "--job", "dense.toml"});

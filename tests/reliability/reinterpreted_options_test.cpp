@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/slot_job.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -19,29 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using redmill::testing::TemporaryFolder;
 
-const char* kDriJob = R"([tool]
-teeth = 3
-diameter_mm = 6.0
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-[cut]
-milling = "slot"
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_per_tooth_mm = 0.008
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-[dri]
-revolutions = 3
-[runout]
-)";
+const std::string kDriJob =
+    two_mode_job("spindle_rpm = 5000\naxial_depth_mm = 1.0\nfeed_per_tooth_mm = 0.008\n",
+                 "[dri]\nrevolutions = 3\n[runout]\n");
 
 void expect_refused(const ProgramRun& r, const std::string& named) {
   EXPECT_EQ(r.signal, 0) << describe(r);
@@ -65,7 +46,7 @@ TEST(ReinterpretedOptions, RunoutListsMustHaveOneOffsetPerToothAndFiniteEccentri
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.runout);
-    write_text(dir / "job.toml", std::string(kDriJob) + c.runout + "\n");
+    write_text(dir / "job.toml", kDriJob + c.runout + "\n");
     const ProgramRun r = run_redmill(dir.path(), {"dri", "--job", "job.toml"});
     if (c.accepted) {
       EXPECT_EQ(r.exit_code, 0) << describe(r);
