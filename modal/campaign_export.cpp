@@ -8,6 +8,7 @@
 
 #include "modal/campaign_manifest.hpp"
 #include "modal/constants.hpp"
+#include "modal/internal/npy_array.hpp"
 
 namespace redmill {
 namespace {
@@ -20,33 +21,18 @@ std::string number(double value) {
   return buffer;
 }
 
-void append_le_double(std::string& out, double value) {
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  for (int b = 0; b < 8; ++b) out.push_back(static_cast<char>((bits >> (8 * b)) & 0xffu));
-}
-
 // Rows: time_s, force, then each response; float64, C order, shape (rows, n).
 std::string npy_bytes(const std::vector<const ImpactRecord*>& channels) {
   const ImpactRecord& first = *channels.front();
   const Eigen::Index n = first.force.size();
   const std::size_t rows = channels.size() + 2;
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
-                       std::to_string(rows) + ", " + std::to_string(n) + "), }";
-  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-  header += '\n';
-  std::string bytes = "\x93NUMPY";
-  bytes.push_back('\x01');
-  bytes.push_back('\x00');
-  bytes.push_back(static_cast<char>(header.size() & 0xffu));
-  bytes.push_back(static_cast<char>((header.size() >> 8) & 0xffu));
-  bytes += header;
+  std::string bytes = npy::float64_header(rows, static_cast<std::size_t>(n));
   for (Eigen::Index k = 0; k < n; ++k) {
-    append_le_double(bytes, static_cast<double>(k) / first.sample_rate_hz);
+    npy::append_float64(bytes, static_cast<double>(k) / first.sample_rate_hz);
   }
-  for (double v : first.force) append_le_double(bytes, v);
+  for (double v : first.force) npy::append_float64(bytes, v);
   for (const ImpactRecord* r : channels) {
-    for (double v : r->response) append_le_double(bytes, v);
+    for (double v : r->response) npy::append_float64(bytes, v);
   }
   return bytes;
 }

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "modal/internal/csv_columns.hpp"
+#include "modal/internal/npy_array.hpp"
 #include "modal/internal/text_fields.hpp"
 #include "modal/text_file.hpp"
 #include "modal/uff58.hpp"
@@ -28,73 +30,16 @@ std::string number(double value) {
   return buffer;
 }
 
-std::string npy_header_value(const std::string& header, const std::string& key) {
-  const std::size_t at = header.find("'" + key + "'");
-  if (at == std::string::npos) return {};
-  std::size_t p = header.find(':', at);
-  if (p == std::string::npos) return {};
-  ++p;
-  while (p < header.size() && header[p] == ' ') ++p;
-  if (p >= header.size()) return {};
-  if (header[p] == '(') return header.substr(p, header.find(')', p) - p + 1);
-  if (header[p] == '\'') return header.substr(p + 1, header.find('\'', p + 1) - p - 1);
-  const std::size_t end = header.find_first_of(",}", p);
-  return text::trim(header.substr(p, end - p));
-}
-
-double read_le(const unsigned char* p, int bytes) {
-  std::uint64_t bits = 0;
-  for (int b = bytes - 1; b >= 0; --b) bits = (bits << 8) | p[b];
-  if (bytes == 8) {
-    double v = 0.0;
-    std::memcpy(&v, &bits, sizeof v);
-    return v;
-  }
-  const auto narrow = static_cast<std::uint32_t>(bits);
-  float v = 0.0f;
-  std::memcpy(&v, &narrow, sizeof v);
-  return static_cast<double>(v);
-}
-
 Expected<ChannelFile> read_npy(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto content = read_text_file(path);
   if (!content) return tl::unexpected(content.error());
   const std::string& bytes = *content;
-  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
-    return fail(file + ": not an NPY file (no \\x93NUMPY magic at byte 0)");
-  }
-  const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
-  const int major = raw[6];
-  std::size_t header_length = 0;
-  std::size_t header_start = 0;
-  if (major == 1) {
-    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8);
-    header_start = 10;
-  } else if ((major == 2 || major == 3) && bytes.size() >= 12) {
-    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8) |
-                    (static_cast<std::size_t>(raw[10]) << 16) |
-                    (static_cast<std::size_t>(raw[11]) << 24);
-    header_start = 12;
-  } else {
-    return fail(file + ": NPY version " + std::to_string(major) + " is not supported (1, 2, 3)");
-  }
-  if (header_start + header_length > bytes.size()) return fail(file + ": NPY header truncated");
-  const std::string header = bytes.substr(header_start, header_length);
-  const std::string descr = npy_header_value(header, "descr");
-  int width = 0;
-  if (descr == "<f8" || descr == "=f8" || descr == "f8") width = 8;
-  if (descr == "<f4" || descr == "=f4" || descr == "f4") width = 4;
-  if (width == 0) {
-    return fail(file + ": NPY header: descr '" + descr +
-                "' must be '<f8' or '<f4' (little-endian float64 or float32)");
-  }
-  const std::string order = npy_header_value(header, "fortran_order");
-  if (order != "False" && order != "True") {
-    return fail(file + ": NPY header: fortran_order '" + order + "' must be False or True");
-  }
-  const bool fortran = order == "True";
-  const std::string shape = npy_header_value(header, "shape");
+  auto header = npy::read_header(bytes, file, true);
+  if (!header) return tl::unexpected(header.error());
+  const bool fortran = header->fortran_order;
+  const int width = header->value_bytes;
+  const std::string& shape = header->shape;
   long rows = 0;
   long columns = 0;
   if (std::sscanf(shape.c_str(), "(%ld, %ld)", &rows, &columns) != 2) {
@@ -107,7 +52,7 @@ Expected<ChannelFile> read_npy(const std::filesystem::path& path) {
   }
   if (rows < 1 || columns < 1) return fail(file + ": NPY header: shape " + shape + " is empty");
   const std::size_t total = static_cast<std::size_t>(rows) * static_cast<std::size_t>(columns);
-  const std::size_t data_start = header_start + header_length;
+  const std::size_t data_start = header->data_start;
   if (bytes.size() - data_start < total * static_cast<std::size_t>(width)) {
     return fail(file + ": NPY data truncated: " + std::to_string(bytes.size() - data_start) +
                 " bytes for " + std::to_string(total) + " values");
@@ -124,7 +69,7 @@ Expected<ChannelFile> read_npy(const std::filesystem::path& path) {
       const long column = channels_are_rows ? k : c;
       const std::size_t index = fortran ? static_cast<std::size_t>(column * rows + row)
                                         : static_cast<std::size_t>(row * columns + column);
-      const double v = read_le(raw + data_start + static_cast<std::size_t>(width) * index, width);
+      const double v = npy::value(bytes, *header, index);
       if (!std::isfinite(v)) {
         return fail(file + ": channel " + std::to_string(c) + ", sample " + std::to_string(k) +
                     ": value " + number(v) + " is not finite");
@@ -156,27 +101,11 @@ Expected<ChannelFile> read_csv(const std::filesystem::path& path) {
                   "' is not a column name (the first line must be a header)");
     }
   }
-  std::vector<std::vector<double>> columns(header.size());
   int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string row = text::trim(line);
-    if (row.empty()) continue;
-    const auto fields = text::split(row);
-    if (fields.size() != header.size()) {
-      return fail(file + ": line " + std::to_string(line_number) + ": " +
-                  std::to_string(fields.size()) + " fields, the header has " +
-                  std::to_string(header.size()));
-    }
-    for (std::size_t c = 0; c < fields.size(); ++c) {
-      double v = 0.0;
-      if (!text::parse_double(fields[c], v) || !std::isfinite(v)) {
-        return fail(file + ": line " + std::to_string(line_number) + ", column " + header[c] +
-                    ": '" + fields[c] + "' is not a finite number");
-      }
-      columns[c].push_back(v);
-    }
-  }
+  auto rows = read_csv_columns(in, line_number, file, header,
+                               {" fields, the header has " + std::to_string(header.size()), false});
+  if (!rows) return tl::unexpected(rows.error());
+  auto& columns = rows->values;
   ChannelFile result;
   double rate = 0.0;
   for (std::size_t c = 0; c < header.size(); ++c) {

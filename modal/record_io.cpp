@@ -11,6 +11,9 @@
 #include <sstream>
 #include <string>
 
+#include "modal/internal/csv_columns.hpp"
+#include "modal/internal/npy_array.hpp"
+#include "modal/internal/text_fields.hpp"
 #include "modal/number_format.hpp"
 #include "modal/text_file.hpp"
 #include "modal/uff58.hpp"
@@ -22,32 +25,6 @@ std::string number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.9g", value);
   return buffer;
-}
-
-std::string trim(const std::string& text) {
-  std::size_t b = 0;
-  std::size_t e = text.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
-  return text.substr(b, e - b);
-}
-
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, ',')) fields.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// Parses the whole field as a number (no trailing characters).
-bool parse_double(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno != ERANGE;
 }
 
 // Sample rate from uniform time stamps; `where(k)` names sample k in messages.
@@ -96,35 +73,6 @@ ImpactRecord physical_record(const ImpactRecord& record) {
   return r;
 }
 
-void write_le_double(std::string& out, double value) {
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  for (int b = 0; b < 8; ++b) out.push_back(static_cast<char>((bits >> (8 * b)) & 0xffu));
-}
-
-double read_le_double(const unsigned char* p) {
-  std::uint64_t bits = 0;
-  for (int b = 7; b >= 0; --b) bits = (bits << 8) | p[b];
-  double value = 0.0;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
-
-// Value of `key` in the NPY header dictionary ("'descr': '<f8', ..."), raw text.
-std::string npy_header_value(const std::string& header, const std::string& key) {
-  const std::size_t at = header.find("'" + key + "'");
-  if (at == std::string::npos) return {};
-  std::size_t p = header.find(':', at);
-  if (p == std::string::npos) return {};
-  ++p;
-  while (p < header.size() && header[p] == ' ') ++p;
-  if (p >= header.size()) return {};
-  if (header[p] == '(') return header.substr(p, header.find(')', p) - p + 1);
-  if (header[p] == '\'') return header.substr(p + 1, header.find('\'', p + 1) - p - 1);
-  const std::size_t end = header.find_first_of(",}", p);
-  return trim(header.substr(p, end - p));
-}
-
 }  // namespace
 
 Expected<ImpactRecord> read_record_csv(const std::filesystem::path& path,
@@ -139,43 +87,21 @@ Expected<ImpactRecord> read_record_csv(const std::filesystem::path& path,
   if (!std::getline(in, line))
     return fail(file + ": empty file (expected header time_s,force_N,response)");
   ++line_number;
-  const auto header = split_commas(trim(line));
+  const auto header = text::split(text::trim(line));
   if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] ||
       header[2] != kColumns[2]) {
-    return fail(file + ": line 1: header '" + trim(line) +
+    return fail(file + ": line 1: header '" + text::trim(line) +
                 "' must be exactly time_s,force_N,response");
   }
-  std::vector<double> time;
-  std::vector<double> force;
-  std::vector<double> response;
-  std::vector<int> lines;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string text = trim(line);
-    if (text.empty()) continue;
-    const auto fields = split_commas(text);
-    if (fields.size() != 3) {
-      return fail(file + ": line " + std::to_string(line_number) + ": " +
-                  std::to_string(fields.size()) +
-                  " columns, expected 3 (time_s,force_N,response): channels must have equal "
-                  "lengths");
-    }
-    double values[3];
-    for (int c = 0; c < 3; ++c) {
-      if (!parse_double(fields[static_cast<std::size_t>(c)], values[c])) {
-        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
-                    ": '" + fields[static_cast<std::size_t>(c)] + "' is not a number");
-      }
-      if (!std::isfinite(values[c])) {
-        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
-                    ": value " + fields[static_cast<std::size_t>(c)] + " is not finite");
-      }
-    }
-    time.push_back(values[0]);
-    force.push_back(values[1]);
-    response.push_back(values[2]);
-    lines.push_back(line_number);
-  }
+  auto rows = read_csv_columns(in, line_number, file, {kColumns[0], kColumns[1], kColumns[2]},
+                               {" columns, expected 3 (time_s,force_N,response): channels must "
+                                "have equal lengths",
+                                true});
+  if (!rows) return tl::unexpected(rows.error());
+  const std::vector<double>& time = rows->values[0];
+  const std::vector<double>& force = rows->values[1];
+  const std::vector<double>& response = rows->values[2];
+  const std::vector<int>& lines = rows->lines;
   auto fs = sample_rate(time, file, [&lines](std::size_t k) {
     return "line " + std::to_string(lines[k]) + ", column time_s";
   });
@@ -197,44 +123,17 @@ Expected<ImpactRecord> read_record_npy(const std::filesystem::path& path,
   auto content = read_text_file(path);
   if (!content) return tl::unexpected(content.error());
   const std::string& bytes = *content;
-  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
-    return fail(file + ": not an NPY file (no \\x93NUMPY magic at byte 0)");
-  }
-  const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
-  const int major = raw[6];
-  std::size_t header_length = 0;
-  std::size_t header_start = 0;
-  if (major == 1) {
-    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8);
-    header_start = 10;
-  } else if (major == 2 || major == 3) {
-    if (bytes.size() < 12) return fail(file + ": NPY header truncated");
-    header_length = raw[8] | (static_cast<std::size_t>(raw[9]) << 8) |
-                    (static_cast<std::size_t>(raw[10]) << 16) |
-                    (static_cast<std::size_t>(raw[11]) << 24);
-    header_start = 12;
-  } else {
-    return fail(file + ": NPY version " + std::to_string(major) + " is not supported (1, 2, 3)");
-  }
-  if (header_start + header_length > bytes.size()) return fail(file + ": NPY header truncated");
-  const std::string header = bytes.substr(header_start, header_length);
-  const std::string descr = npy_header_value(header, "descr");
-  if (descr != "<f8" && descr != "=f8" && descr != "f8") {
-    return fail(file + ": NPY header: descr '" + descr + "' must be '<f8' (little-endian float64)");
-  }
-  const std::string order = npy_header_value(header, "fortran_order");
-  if (order != "False" && order != "True") {
-    return fail(file + ": NPY header: fortran_order '" + order + "' must be False or True");
-  }
-  const bool fortran = order == "True";
-  const std::string shape = npy_header_value(header, "shape");
+  auto header = npy::read_header(bytes, file, false);
+  if (!header) return tl::unexpected(header.error());
+  const bool fortran = header->fortran_order;
+  const std::string& shape = header->shape;
   long rows = 0;
   long columns = 0;
   if (std::sscanf(shape.c_str(), "(%ld, %ld)", &rows, &columns) != 2 || rows != 3 || columns < 2) {
     return fail(file + ": NPY header: shape " + shape +
                 " must be (3, n): rows time s, force N, response (channels of equal length)");
   }
-  const std::size_t data_start = header_start + header_length;
+  const std::size_t data_start = header->data_start;
   const std::size_t n = static_cast<std::size_t>(columns);
   if (bytes.size() - data_start < 3 * n * 8) {
     return fail(file + ": NPY data truncated: " + std::to_string(bytes.size() - data_start) +
@@ -246,7 +145,7 @@ Expected<ImpactRecord> read_record_npy(const std::filesystem::path& path,
     values[r].resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t index = fortran ? k * 3 + r : r * n + k;
-      const double v = read_le_double(raw + data_start + 8 * index);
+      const double v = npy::value(bytes, *header, index);
       if (!std::isfinite(v)) {
         return fail(file + ": " + kRows[r] + ", column " + std::to_string(k) + ": value " +
                     number(v) + " is not finite");
@@ -309,21 +208,12 @@ Expected<void> write_record_npy(const std::filesystem::path& path, const ImpactR
                                 const AtomicWriteOptions& options) {
   const ImpactRecord r = physical_record(record);
   const Eigen::Index n = r.force.size();
-  std::string header =
-      "{'descr': '<f8', 'fortran_order': False, 'shape': (3, " + std::to_string(n) + "), }";
-  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-  header += '\n';
-  std::string bytes = "\x93NUMPY";
-  bytes.push_back('\x01');
-  bytes.push_back('\x00');
-  bytes.push_back(static_cast<char>(header.size() & 0xffu));
-  bytes.push_back(static_cast<char>((header.size() >> 8) & 0xffu));
-  bytes += header;
+  std::string bytes = npy::float64_header(3, static_cast<std::size_t>(n));
   for (Eigen::Index k = 0; k < n; ++k) {
-    write_le_double(bytes, static_cast<double>(k) / r.sample_rate_hz);
+    npy::append_float64(bytes, static_cast<double>(k) / r.sample_rate_hz);
   }
-  for (double v : r.force) write_le_double(bytes, v);
-  for (double v : r.response) write_le_double(bytes, v);
+  for (double v : r.force) npy::append_float64(bytes, v);
+  for (double v : r.response) npy::append_float64(bytes, v);
   return write_text_atomically(path, bytes, options);
 }
 
@@ -354,11 +244,11 @@ Expected<void> read_frf_header_line(const std::string& line, const std::string& 
                                     std::string& units) {
   const std::size_t equals = line.find('=');
   if (equals == std::string::npos) return {};
-  const std::string key = trim(line.substr(1, equals - 1));
-  const std::string value = trim(line.substr(equals + 1));
+  const std::string key = text::trim(line.substr(1, equals - 1));
+  const std::string value = text::trim(line.substr(equals + 1));
   const auto number_value = [&](double& target, double lo, double hi) -> Expected<void> {
     double v = 0.0;
-    if (!parse_double(value, v) || !std::isfinite(v) || v < lo || v > hi) {
+    if (!text::parse_double(value, v) || !std::isfinite(v) || v < lo || v > hi) {
       return fail(where + ": " + key + " = '" + value + "' is not a number in [" +
                   format_number(lo) + ", " + format_number(hi) + "]");
     }
@@ -410,7 +300,7 @@ Expected<FrfFile> read_frf_csv_file(const std::filesystem::path& path) {
   bool header = false;
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string text = trim(line);
+    const std::string text = text::trim(line);
     if (!text.empty() && text[0] == '#') {
       const bool had_units = !units.empty();
       if (auto ok = read_frf_header_line(text, file + ": line " + std::to_string(line_number), out,
@@ -434,24 +324,11 @@ Expected<FrfFile> read_frf_csv_file(const std::filesystem::path& path) {
                 "' are not the SI units of " + std::string(to_string(out.frf.form)) + " (" +
                 std::string(si_unit(out.frf.form)) + ")");
   }
-  std::vector<double> columns[4];
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty()) continue;
-    const auto fields = split_commas(trim(line));
-    if (fields.size() != 4) {
-      return fail(file + ": line " + std::to_string(line_number) + ": " +
-                  std::to_string(fields.size()) + " columns, expected 4");
-    }
-    for (int c = 0; c < 4; ++c) {
-      double v = 0.0;
-      if (!parse_double(fields[static_cast<std::size_t>(c)], v) || !std::isfinite(v)) {
-        return fail(file + ": line " + std::to_string(line_number) + ", column " + kColumns[c] +
-                    ": '" + fields[static_cast<std::size_t>(c)] + "' is not a finite number");
-      }
-      columns[c].push_back(v);
-    }
-  }
+  auto rows =
+      read_csv_columns(in, line_number, file, {kColumns[0], kColumns[1], kColumns[2], kColumns[3]},
+                       {" columns, expected 4", false});
+  if (!rows) return tl::unexpected(rows.error());
+  const auto& columns = rows->values;
   Frf& frf = out.frf;
   const auto n = static_cast<Eigen::Index>(columns[0].size());
   frf.f_hz = Eigen::Map<const Eigen::VectorXd>(columns[0].data(), n);
