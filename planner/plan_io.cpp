@@ -79,7 +79,7 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
          "kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch"
       << kPathColumns
       << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
-         "stability_probability,objective_mean,objective_sd\n";
+         "stability_probability,objective_mean,objective_sd,interpolated\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -103,7 +103,8 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
           << number(c.map_relative_sd) << ',' << (reached ? format_bool(c.extrapolated) : "");
       // Uncertainty (empty without draws: an IDW map, or a node not evaluated).
       out << ',' << number(c.spectral_radius_mean) << ',' << number(c.stability_probability) << ','
-          << number(c.objective_mean) << ',' << number(c.objective_sd) << '\n';
+          << number(c.objective_mean) << ',' << number(c.objective_sd) << ','
+          << format_bool(c.interpolated) << '\n';
     }
   }
   return out.str();
@@ -203,6 +204,12 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
                    {"fingerprint", plan.provenance.robot_fingerprint}};
   root["feed_mm_per_s"] = plan.provenance.feed_m_per_s * 1e3;
   root["notes"] = plan.notes;
+  root["sweep"] = {{"nodes_evaluated", plan.sweep.nodes_evaluated},
+                   {"nodes_interpolated", plan.sweep.nodes_interpolated},
+                   {"sdm_solves", plan.sweep.sdm_solves},
+                   {"sdm_reused", plan.sweep.sdm_reused},
+                   {"sdm_warm_started", plan.sweep.sdm_warm_started},
+                   {"krylov_vectors", plan.sweep.krylov_vectors}};
   std::array<int, kConstraintCount> removed{};
   nlohmann::json per_point = nlohmann::json::array();
   for (const auto& point : plan.points) {

@@ -3,7 +3,9 @@
 //   gamma_sweep.csv  point_id,gamma_deg,feasible,reason,spectral_radius,stable,dri_um,
 //                    q1_deg..q6_deg, then added columns dri_literal,sle_up_um,sle_down_um,ra_um,
 //                    rz_um,objective,kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch, then the path
-//                    columns, then nearest_sample_distance_deg,map_relative_sd,extrapolated
+//                    columns, then nearest_sample_distance_deg,map_relative_sd,extrapolated,
+//                    spectral_radius_mean,stability_probability,objective_mean,objective_sd,
+//                    interpolated
 //   plan.csv         point_id,gamma_deg,dri_um,spectral_radius,q1_deg..q6_deg, then objective,
 //                    joint_jump_deg, per_point_best_gamma_deg, then the path columns
 //   path columns     x_mm,y_mm,z_mm,i,j,k (the CL point, workpiece frame), feed_dir_x..z (unit
