@@ -300,12 +300,7 @@ Expected<bool> gather_sweep(ProcessGroup& group, const std::vector<PointRange>& 
     }
     SweepStats stats;
     in.get(stats);
-    plan.sweep.nodes_evaluated += stats.nodes_evaluated;
-    plan.sweep.nodes_interpolated += stats.nodes_interpolated;
-    plan.sweep.sdm_solves += stats.sdm_solves;
-    plan.sweep.sdm_reused += stats.sdm_reused;
-    plan.sweep.sdm_warm_started += stats.sdm_warm_started;
-    plan.sweep.krylov_vectors += stats.krylov_vectors;
+    plan.sweep += stats;
     each_node(rank, [&](GammaCandidate& candidate) { get(in, candidate); });
     if (!in.complete()) {
       return fail("the sweep results of rank " + std::to_string(rank) + " are damaged");
@@ -482,12 +477,7 @@ Expected<bool> sweep_dynamics(const PlannerInputs& inputs, const GammaSearchOpti
       }
     }
     std::lock_guard<std::mutex> lock(stats_mutex);
-    plan.sweep.nodes_evaluated += stats.nodes_evaluated;
-    plan.sweep.nodes_interpolated += stats.nodes_interpolated;
-    plan.sweep.sdm_solves += stats.sdm_solves;
-    plan.sweep.sdm_reused += stats.sdm_reused;
-    plan.sweep.sdm_warm_started += stats.sdm_warm_started;
-    plan.sweep.krylov_vectors += stats.krylov_vectors;
+    plan.sweep += stats;
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);

@@ -235,6 +235,16 @@ struct SweepStats {
   long long sdm_reused = 0;          // step matrices and result reused (sdm.reuse_tolerance)
   long long sdm_warm_started = 0;    // solves started from the neighbour's eigenvector
   long long krylov_vectors = 0;      // Arnoldi vectors over the solves run
+
+  SweepStats& operator+=(const SweepStats& other) {
+    nodes_evaluated += other.nodes_evaluated;
+    nodes_interpolated += other.nodes_interpolated;
+    sdm_solves += other.sdm_solves;
+    sdm_reused += other.sdm_reused;
+    sdm_warm_started += other.sdm_warm_started;
+    krylov_vectors += other.krylov_vectors;
+    return *this;
+  }
 };
 
 struct GammaPlan {
