@@ -9,11 +9,34 @@ namespace redmill::stability {
 namespace {
 
 struct Oscillator {
-  int direction = 0;  // 0 = x, 1 = y
+  Eigen::Vector2d shape;  // in-plane part (u_x, u_y) of the unit shape
   double mass = 0.0;
   double damping = 0.0;
   double stiffness = 0.0;
 };
+
+// Modal coordinates with U^T q = p for the initial displacement p: the first mode with an
+// in-plane shape and the first one whose shape is independent of it (the first x and y modes of
+// a per-direction model, which gives p exactly); with all shapes parallel, the projection on the
+// first one.
+Eigen::VectorXd initial_modal_displacement(const std::vector<Oscillator>& modes,
+                                           const Eigen::Vector2d& p) {
+  const int count = static_cast<int>(modes.size());
+  Eigen::VectorXd modal = Eigen::VectorXd::Zero(count);
+  if (p.isZero() || count == 0) return modal;
+  const Eigen::Vector2d& u0 = modes[0].shape;
+  for (int r = 1; r < count; ++r) {
+    const Eigen::Vector2d& u1 = modes[r].shape;
+    const double det = u0.x() * u1.y() - u0.y() * u1.x();
+    if (std::abs(det) > 1e-6 * u0.norm() * u1.norm()) {
+      modal[0] = (p.x() * u1.y() - p.y() * u1.x()) / det;
+      modal[r] = (u0.x() * p.y() - u0.y() * p.x()) / det;
+      return modal;
+    }
+  }
+  modal[0] = u0.dot(p) / u0.squaredNorm();
+  return modal;
+}
 
 }  // namespace
 
@@ -30,20 +53,22 @@ Expected<TimeDomainResult> simulate_regenerative(const MillingJob& job_in,
     return fail("time_domain.tooth_periods = " + std::to_string(options.tooth_periods) +
                 ": must be >= 2");
   }
-  if (!job.modes.oriented.empty()) {
-    return fail(
-        "modes.oriented: the time-domain simulation takes modes along x and y only (use "
-        "the SDM for oblique shapes)");
-  }
+  // Every mode with its in-plane shape: x modes (1, 0), y modes (0, 1), oriented ones (u_x, u_y);
+  // a shape without in-plane part cannot be excited by the cut and is left out.
+  const PlanarModes planar = planar_modes(job.modes);
   std::vector<Oscillator> modes;
-  for (int d = 0; d < 2; ++d) {
-    for (const Mode& mode : d == 0 ? job.modes.x : job.modes.y) {
-      const double c =
-          2.0 * mode.damping_ratio * std::sqrt(mode.stiffness_n_per_m * mode.modal_mass_kg);
-      modes.push_back({d, mode.modal_mass_kg, c, mode.stiffness_n_per_m});
-    }
+  for (std::size_t r = 0; r < planar.modes.size(); ++r) {
+    const Mode& mode = planar.modes[r];
+    const double c =
+        2.0 * mode.damping_ratio * std::sqrt(mode.stiffness_n_per_m * mode.modal_mass_kg);
+    modes.push_back({planar.shapes.col(static_cast<Eigen::Index>(r)), mode.modal_mass_kg, c,
+                     mode.stiffness_n_per_m});
   }
-  if (modes.empty()) return fail("modes: the time-domain simulation needs at least one mode");
+  if (modes.empty()) {
+    return fail(job.modes.oriented.empty()
+                    ? "modes: the time-domain simulation needs at least one mode"
+                    : "modes.oriented: no mode has a shape component in the cutting plane (x, y)");
+  }
   const int n = static_cast<int>(modes.size());
 
   const int k = options.steps_per_tooth_period;
@@ -59,19 +84,12 @@ Expected<TimeDomainResult> simulate_regenerative(const MillingJob& job_in,
   result.displacement_m.setZero(2, steps + 1);
   result.velocity_m_per_s.setZero(2, steps + 1);
 
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd q = initial_modal_displacement(modes, options.initial_displacement_m);
   Eigen::VectorXd qd = Eigen::VectorXd::Zero(n);
-  for (int d = 0; d < 2; ++d) {
-    for (int r = 0; r < n; ++r) {
-      if (modes[r].direction == d) {
-        q[r] = options.initial_displacement_m[d];
-        break;
-      }
-    }
-  }
+  // Tool-tip displacement p = U^T q.
   auto physical = [&](const Eigen::VectorXd& modal) {
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
-    for (int r = 0; r < n; ++r) p[modes[r].direction] += modal[r];
+    for (int r = 0; r < n; ++r) p += modal[r] * modes[r].shape;
     return p;
   };
   result.displacement_m.col(0) = physical(q);
@@ -99,9 +117,10 @@ Expected<TimeDomainResult> simulate_regenerative(const MillingJob& job_in,
     if (options.stationary_force) force += stationary_force(job, t);
     for (int r = 0; r < n; ++r) {
       dq[r] = qds[r];
+      // Modal force u_r^T F.
+      const double modal_force = modes[r].shape.dot(force);
       dqd[r] =
-          (force[modes[r].direction] - modes[r].damping * qds[r] - modes[r].stiffness * qs[r]) /
-          modes[r].mass;
+          (modal_force - modes[r].damping * qds[r] - modes[r].stiffness * qs[r]) / modes[r].mass;
     }
   };
 

@@ -2,8 +2,11 @@
 // Time-domain simulation of the regenerative milling equation from rest (a cross-check of the
 // forced response and of the stability verdict):
 //   M x'' + C x' + K x = -a_p H(t) [x(t) - x(t - T)] + f0(t),   x(t) = 0 for t <= 0,
-// with H and f0 of milling_model.hpp and the job's modes (modal superposition, unit mode shapes,
-// one 1-DOF oscillator per mode; a direction without modes is rigid). Classical 4th-order
+// with H and f0 of milling_model.hpp and the job's modes by modal superposition: one 1-DOF
+// oscillator per mode, m_r q_r'' + c_r q_r' + k_r q_r = u_r^T F, tool tip p = sum_r u_r q_r, with
+// u_r the in-plane part (u_x, u_y) of the mode's unit shape (PlanarModes of milling_model.hpp:
+// x modes (1, 0), y modes (0, 1), oriented modes their shape; a shape with no in-plane part is
+// left out, a direction no mode moves in is rigid). Classical 4th-order
 // Runge-Kutta with a step T / steps; the delayed position at the half step comes from the cubic
 // Hermite interpolant of the stored positions and velocities one period earlier (4th order too).
 // H and f0 are evaluated just inside each step, so a tooth entry or exit that falls on a step
@@ -26,8 +29,10 @@ struct TimeDomainOptions {
   int steps_per_tooth_period = 256;  // >= 2
   int tooth_periods = 200;           // simulated length, >= 2
   bool stationary_force = true;      // false: no f0 (only initial_displacement_m excites)
-  // Initial tool-tip displacement (m) put into the first mode of each flexible direction at
-  // t = 0 (history before t = 0 stays 0): a disturbance for free-response runs.
+  // Initial tool-tip displacement (m) at t = 0 (history before t = 0 stays 0): a disturbance for
+  // free-response runs. It is put into the first mode and the first mode whose shape is
+  // independent of it (the first x and y modes of a per-direction model); with all shapes
+  // parallel, only its component along them is kept.
   Eigen::Vector2d initial_displacement_m = Eigen::Vector2d::Zero();
   // Tooth periods at the end over which the growth factor is averaged.
   int growth_window = 10;
