@@ -8,6 +8,7 @@
 #include <mutex>
 #include <numbers>
 #include <string>
+#include <type_traits>
 
 #include "modal/constants.hpp"
 #include "modal/internal/check.hpp"
@@ -348,10 +349,13 @@ namespace {
 // The shared path: force harmonics, then X_k = H(k w) F_k via `receptance(direction, omega,
 // &inside)` (or, with `coupled`, the full in-plane receptance matrix of modes with oblique
 // shapes), then synthesis of x and v.
-template <class Receptance>
+// `matrix(omega, &inside)` instead of `receptance` gives the full 2 x 2 receptance (sampled FRFs
+// with cross terms).
+template <class Receptance, class Matrix = std::nullptr_t>
 Expected<void> solve(const MillingJob& job, const ForcedResponseOptions& options,
                      ForcedResponseWorkspace& workspace, SteadyState& out,
-                     const Receptance& receptance, const PlanarModes* coupled = nullptr) {
+                     const Receptance& receptance, const PlanarModes* coupled = nullptr,
+                     const Matrix& matrix = nullptr) {
   auto& ws = workspace.impl();
   const int n = job.tool.teeth;
   ws.radius_offsets = tooth_radius_offsets(options.runout, n);
@@ -399,6 +403,13 @@ Expected<void> solve(const MillingJob& job, const ForcedResponseOptions& options
     if (coupled != nullptr) {
       out.displacement_harmonics_m.col(k) =
           planar_receptance(*coupled, omega) * out.force_harmonics_n.col(k);
+      continue;
+    }
+    if constexpr (!std::is_same_v<Matrix, std::nullptr_t>) {
+      bool inside = true;
+      const Eigen::Matrix2cd h = matrix(omega, &inside);
+      if (!inside) ++out.harmonics_dropped;
+      out.displacement_harmonics_m.col(k) = h * out.force_harmonics_n.col(k);
       continue;
     }
     bool dropped = false;
@@ -458,6 +469,24 @@ Expected<void> forced_response(const MillingJob& job_in, const SampledToolTipFrf
   if (auto ok = check(options); !ok) return ok;
   if (auto ok = check_frf(frf.xx, "frf.xx"); !ok) return ok;
   if (auto ok = check_frf(frf.yy, "frf.yy"); !ok) return ok;
+  if (auto ok = check_frf(frf.xy, "frf.xy"); !ok) return ok;
+  if (auto ok = check_frf(frf.yx, "frf.yx"); !ok) return ok;
+  if (frf.has_cross_terms()) {
+    const Frf& xy = frf.xy.f_hz.size() > 0 ? frf.xy : frf.yx;
+    const Frf& yx = frf.yx.f_hz.size() > 0 ? frf.yx : frf.xy;
+    const auto diagonal = [](int, double, bool*) { return Complex(0.0, 0.0); };
+    return solve(*job, options, workspace, out, diagonal, nullptr, [&](double omega, bool* inside) {
+      const double f = omega / kTwoPi;
+      bool in[4] = {true, true, true, true};
+      Eigen::Matrix2cd h;
+      h(0, 0) = interpolate_receptance(frf.xx, f, &in[0]);
+      h(0, 1) = interpolate_receptance(xy, f, &in[1]);
+      h(1, 0) = interpolate_receptance(yx, f, &in[2]);
+      h(1, 1) = interpolate_receptance(frf.yy, f, &in[3]);
+      *inside = in[0] && in[1] && in[2] && in[3];
+      return h;
+    });
+  }
   return solve(*job, options, workspace, out, [&](int row, double omega, bool* inside) {
     return interpolate_receptance(row == 0 ? frf.xx : frf.yy, omega / kTwoPi, inside);
   });

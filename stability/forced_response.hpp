@@ -52,9 +52,15 @@ Eigen::Vector2d stationary_force_with_runout(const MillingJob& job,
 // Between grid points the real and imaginary parts are interpolated linearly; below the first
 // grid frequency the first value is used (a receptance is flat well below its first mode); above
 // the last grid frequency the harmonic is dropped (counted in SteadyState::harmonics_dropped).
+// Cross FRFs (xy: x response to a y force; yx: y response to an x force) make the receptance a
+// full 2 x 2 matrix, X_k = H(k omega_T) F_k; one of them alone stands for both (reciprocity,
+// H_xy = H_yx). Without them the directions are uncoupled.
 struct SampledToolTipFrf {
   Frf xx;
   Frf yy;
+  Frf xy{};
+  Frf yx{};
+  bool has_cross_terms() const { return xy.f_hz.size() > 0 || yx.f_hz.size() > 0; }
 };
 
 struct ForcedResponseOptions {
@@ -130,7 +136,7 @@ Expected<SteadyState> forced_response(const MillingJob& job,
 Expected<void> forced_response(const MillingJob& job, const ForcedResponseOptions& options,
                                ForcedResponseWorkspace& workspace, SteadyState& out);
 
-// Steady state from sampled FRFs (the job's modes are ignored).
+// Steady state from sampled FRFs (the job's modes are ignored); with cross FRFs, the full matrix.
 Expected<SteadyState> forced_response(const MillingJob& job, const SampledToolTipFrf& frf,
                                       const ForcedResponseOptions& options = {});
 Expected<void> forced_response(const MillingJob& job, const SampledToolTipFrf& frf,

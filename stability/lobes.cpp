@@ -518,27 +518,39 @@ Expected<ZeroOrderResult> zero_order_depth_limit(const MillingJob& job_in,
   std::vector<int> dirs;
   double lo = 0.0;
   double hi = std::numeric_limits<double>::infinity();
-  for (int d = 0; d < 2; ++d) {
-    const Frf& h = d == 0 ? frf.xx : frf.yy;
+  // Cross FRFs (one stands for both, reciprocity) couple x and y: the full 2 x 2 matrix.
+  const Frf& xy = frf.xy.f_hz.size() > 0 ? frf.xy : frf.yx;
+  const Frf& yx = frf.yx.f_hz.size() > 0 ? frf.yx : frf.xy;
+  const std::pair<const Frf*, const char*> given[4] = {
+      {&frf.xx, "frf.xx"}, {&frf.yy, "frf.yy"}, {&frf.xy, "frf.xy"}, {&frf.yx, "frf.yx"}};
+  for (int d = 0; d < 4; ++d) {
+    const Frf& h = *given[d].first;
+    const std::string name = given[d].second;
     if (h.f_hz.size() == 0) continue;
     if (h.form != FrfForm::kReceptance) {
-      return fail(std::string(d == 0 ? "frf.xx" : "frf.yy") + ": the FRF is " +
-                  std::string(to_string(h.form)) + ", the zero-order solution needs a receptance");
+      return fail(name + ": the FRF is " + std::string(to_string(h.form)) +
+                  ", the zero-order solution needs a receptance");
     }
     if (h.f_hz.size() < 2 || h.values.size() != h.f_hz.size()) {
-      return fail(std::string(d == 0 ? "frf.xx" : "frf.yy") +
-                  ": needs at least 2 frequencies, one value each");
+      return fail(name + ": needs at least 2 frequencies, one value each");
     }
     const auto [l, u] = positive_band(h);
     lo = std::max(lo, l);
     hi = std::min(hi, u);
-    dirs.push_back(d);
+    if (d < 2) dirs.push_back(d);
   }
   if (dirs.empty()) return fail("frf: no FRF in x or y (a rigid tool has no stability limit)");
-  if (!(hi > lo)) return fail("frf: the x and y FRFs share no frequency band above 0 Hz");
+  if (frf.has_cross_terms() && dirs.size() < 2) {
+    return fail("frf.xy: cross FRFs need both driving-point FRFs (xx and yy)");
+  }
+  if (!(hi > lo)) return fail("frf: the FRFs share no frequency band above 0 Hz");
   return zero_order_search(*job, dirs, kTwoPi * lo, kTwoPi * hi, [&](double w) {
     Eigen::Matrix2cd g = Eigen::Matrix2cd::Zero();
     for (int d : dirs) g(d, d) = interpolate_receptance(d == 0 ? frf.xx : frf.yy, w / kTwoPi);
+    if (frf.has_cross_terms()) {
+      g(0, 1) = interpolate_receptance(xy, w / kTwoPi);
+      g(1, 0) = interpolate_receptance(yx, w / kTwoPi);
+    }
     return g;
   });
 }
