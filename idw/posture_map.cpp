@@ -43,6 +43,20 @@ std::string sample_name(const std::vector<ModalSample>& samples, std::size_t s) 
   return name;
 }
 
+// "direction x, mode 1", or for an oriented sample "mode 1 (412 Hz, shape (0.91, 0.41, 0.02))".
+std::string sample_mode_label(const ModalSample& sample, int d, std::size_t r) {
+  if (!sample.oriented())
+    return "direction " + std::string(kDirectionName[d]) + ", mode " + std::to_string(r);
+  std::string label = "mode " + std::to_string(r);
+  if (r < sample.modes[0].size() && r < sample.shapes.size()) {
+    const Eigen::Vector3d& u = sample.shapes[r];
+    label += " (" + format_number(sample.modes[0][r].natural_frequency_hz) + " Hz, shape (" +
+             format_number(u.x(), "%.3g") + ", " + format_number(u.y(), "%.3g") + ", " +
+             format_number(u.z(), "%.3g") + "))";
+  }
+  return label;
+}
+
 Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSample>& samples,
                                                      const MapSettings& settings) {
   const int need = minimum_samples(settings.method);
@@ -67,6 +81,11 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
     for (int d = 0; d < kDirections; ++d) {
       const auto& modes = samples[s].modes[d];
       if (static_cast<int>(modes.size()) != count[d]) {
+        if (samples[s].oriented()) {
+          return fail("posture map: " + sample_name(samples, s) + ": " +
+                      std::to_string(modes.size()) + " oriented modes, " + sample_name(samples, 0) +
+                      " has " + std::to_string(count[d]) + " (every posture needs the same count)");
+        }
         return fail("posture map: " + sample_name(samples, s) + ", direction " + kDirectionName[d] +
                     ": " + std::to_string(modes.size()) + " modes, " + sample_name(samples, 0) +
                     " has " + std::to_string(count[d]) +
@@ -74,8 +93,8 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
       }
       for (std::size_t r = 0; r < modes.size(); ++r) {
         const Mode& m = modes[r];
-        const std::string who = "posture map: " + sample_name(samples, s) + ", direction " +
-                                kDirectionName[d] + ", mode " + std::to_string(r) + ": ";
+        const std::string who = "posture map: " + sample_name(samples, s) + ", " +
+                                sample_mode_label(samples[s], d, r) + ": ";
         if (!(m.natural_frequency_hz > 0.0) || !std::isfinite(m.natural_frequency_hz)) {
           return fail(who + "f_hz = " + format_number(m.natural_frequency_hz) + ": must be > 0");
         }
@@ -134,6 +153,39 @@ std::vector<double> targets(const std::vector<ModalSample>& samples, int d, int 
 }
 
 }  // namespace
+
+Eigen::Vector3d mean_shape(const std::vector<ModalSample>& samples, int mode) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& s : samples) {
+    if (s.oriented() && mode >= 0 && static_cast<std::size_t>(mode) < s.shapes.size()) {
+      const Eigen::Vector3d u = s.shapes[static_cast<std::size_t>(mode)].normalized();
+      // Tracked shapes are sign-aligned between neighbours; align with the running sum too.
+      sum += sum.dot(u) < 0.0 ? Eigen::Vector3d(-u) : u;
+    }
+  }
+  return sum.norm() > 0.0 ? Eigen::Vector3d(sum.normalized()) : Eigen::Vector3d::Zero();
+}
+
+std::string mode_label(const std::vector<ModalSample>& samples, int direction, int mode) {
+  if (samples.empty() || !samples.front().oriented()) {
+    return "direction " + std::string(kDirectionName[direction == 1 ? 1 : 0]) + ", mode " +
+           std::to_string(mode);
+  }
+  double f = 0.0;
+  int n = 0;
+  for (const auto& s : samples) {
+    if (mode >= 0 && static_cast<std::size_t>(mode) < s.modes[0].size()) {
+      f += s.modes[0][static_cast<std::size_t>(mode)].natural_frequency_hz;
+      ++n;
+    }
+  }
+  std::string label = "mode " + std::to_string(mode);
+  if (n == 0) return label;
+  const Eigen::Vector3d u = mean_shape(samples, mode);
+  return label + " (" + format_number(f / n, "%.0f") + " Hz, shape (" +
+         format_number(u.x(), "%.2f") + ", " + format_number(u.y(), "%.2f") + ", " +
+         format_number(u.z(), "%.2f") + "))";
+}
 
 const char* to_string(MapMethod method) { return method == MapMethod::kIdw ? "idw" : "gp"; }
 
@@ -226,8 +278,8 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make) {
         auto gp =
             make(d, r, p, targets(samples_, d, r, p, settings_.gp.log_targets), gp_.size(), model);
         if (!gp) {
-          return fail("posture map: direction " + std::string(kDirectionName[d]) + ", mode " +
-                      std::to_string(r) + ", " + to_string(p) + ": " + gp.error().message);
+          return fail("posture map: " + mode_label(samples_, d, r) + ", " + to_string(p) + ": " +
+                      gp.error().message);
         }
         model.gp = std::move(*gp);
         gp_.push_back(std::move(model));
@@ -247,7 +299,10 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
   auto fitted = map.make_gp_models([&](int d, int r, ModalParameter p, const std::vector<double>& y,
                                        std::size_t index,
                                        GpParameterModel& model) -> Expected<GaussianProcess> {
-    if (!report(progress, {std::string("GP ") + kDirectionName[d] + " mode " + std::to_string(r) +
+    if (!report(progress, {"GP " +
+                               (map.oriented() ? "mode " + std::to_string(r)
+                                               : std::string(kDirectionName[d]) + " mode " +
+                                                     std::to_string(r)) +
                                " " + to_string(p),
                            index, total})) {
       cancelled = true;

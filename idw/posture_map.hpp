@@ -148,6 +148,14 @@ class PostureMap {
   std::vector<std::string> tracking_ambiguities_;
 };
 
+// How messages and outputs name mode `mode` of direction `direction`: "direction x, mode 1" for
+// per-direction samples; for oriented samples (direction 0) "mode 1 (412 Hz, shape (0.91, 0.41,
+// 0.02))", with the mean frequency over the samples and the mean of their sign-aligned unit
+// shapes (normalised): an oriented mode has no direction of its own.
+std::string mode_label(const std::vector<ModalSample>& samples, int direction, int mode);
+// The mean unit shape of oriented mode `mode` over the samples (zero for per-direction ones).
+Eigen::Vector3d mean_shape(const std::vector<ModalSample>& samples, int mode);
+
 // Samples from a campaign: identified modes (Campaign::modes) or, when `use_ground_truth`, the
 // ground truth of a synthetic campaign. Postures without both x and y mode sets are skipped.
 // A campaign with modes with shapes (Campaign::oriented_modes, or oriented_ground_truth) gives

@@ -39,6 +39,13 @@ namespace {
 using namespace redmill::idw;
 const char* const kDirectionName[] = {"x", "y"};
 
+// An oriented map's modes have shapes, not directions: "oriented" (the JSON key stays).
+std::string direction_name(const PostureMap& map, int direction) {
+  return map.oriented() ? "oriented" : kDirectionName[direction];
+}
+
+nlohmann::json shape_json(const Eigen::Vector3d& u) { return {u.x(), u.y(), u.z()}; }
+
 nlohmann::json mode_json(const PredictedMode& pm, bool with_std) {
   nlohmann::json j = {{"f_hz", pm.mode.natural_frequency_hz},
                       {"zeta", pm.mode.damping_ratio},
@@ -178,14 +185,18 @@ void setup_build(CLI::App& map) {
       nlohmann::json fits = nlohmann::json::array();
       for (const auto& m : built->gp_models()) {
         const auto& h = m.gp.hyperparameters();
-        fits.push_back({{"direction", kDirectionName[m.direction]},
+        fits.push_back({{"direction", direction_name(*built, m.direction)},
                         {"mode", m.mode},
+                        {"mode_label", mode_label(built->samples(), m.direction, m.mode)},
                         {"parameter", to_string(m.parameter)},
                         {"converged", m.summary.converged},
                         {"negative_log_likelihood", m.summary.negative_log_likelihood},
                         {"length_scale_rad", h.length_scale},
                         {"signal_std", h.signal_std},
                         {"noise_std", h.noise_std}});
+        if (built->oriented()) {
+          fits.back()["shape"] = shape_json(mean_shape(built->samples(), m.mode));
+        }
       }
       summary["gp"] = fits;
     }
@@ -292,13 +303,15 @@ void setup_validate(CLI::App& map) {
     if (!cv) throw CommandError(a->path + ": " + cv.error().message);
     nlohmann::json errors = nlohmann::json::array();
     for (const auto& e : cv->errors) {
-      errors.push_back({{"direction", kDirectionName[e.direction]},
+      errors.push_back({{"direction", direction_name(map, e.direction)},
                         {"mode", e.mode},
+                        {"mode_label", mode_label(map.samples(), e.direction, e.mode)},
                         {"parameter", to_string(e.parameter)},
                         {"rms_relative", e.rms_relative},
                         {"max_relative", e.max_relative},
                         {"worst_sample", e.worst_sample},
                         {"worst_posture_index", map.samples()[e.worst_sample].posture_index}});
+      if (map.oriented()) errors.back()["shape"] = shape_json(mean_shape(map.samples(), e.mode));
     }
     nlohmann::json j = {{"map", a->path},
                         {"method", to_string(cv->method)},
@@ -363,6 +376,17 @@ void setup_gamma_plot(CLI::App& map) {
                   static_cast<double>(range_deg.count()), 100000.0,
                   kSecondsPerGammaAt5Samples * scale * range_deg.count()},
                  a->allow_large);
+    }
+    if (map.oriented()) {
+      // k_x and k_y of one mode index are a per-direction map's; an oriented map's modes have
+      // shapes (its k is along the shape): `map predict` gives them.
+      std::string modes;
+      for (int r = 0; r < map.modes_in(0); ++r) {
+        modes += (r > 0 ? "; " : "") + mode_label(map.samples(), 0, r);
+      }
+      throw CommandError(a->path + ": an oriented map (" + modes +
+                         "): gamma-plot draws k_x and k_y of a per-direction map; use map "
+                         "predict for oriented modes");
     }
     if (a->mode < 0 || a->mode >= std::min(map.modes_in(0), map.modes_in(1))) {
       throw CommandError("--mode " + std::to_string(a->mode) + ": the map has " +

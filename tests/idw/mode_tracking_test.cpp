@@ -119,6 +119,36 @@ TEST(ModeTracking, UnequalCountsAndZeroShapesAreNamed) {
       << zero_shape.error().message;
 }
 
+// An oriented mode is named by its mean frequency and mean (sign-aligned) shape, not by a
+// direction.
+TEST(OrientedPostureMap, ModesAreNamedByFrequencyAndShape) {
+  std::vector<ModalSample> samples;
+  for (int i = 0; i < 2; ++i) {
+    ModalSample s;
+    s.q_rad = posture_at(0.1 * i);
+    s.modes[0] = {mode_from_stiffness(400.0 + 20.0 * i, 0.03, 1e7)};
+    const double a = (i == 0 ? 0.1 : -0.1);
+    // The second sample's shape has the opposite sign: the mean still points along x.
+    s.shapes = {(i == 0 ? 1.0 : -1.0) * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0)};
+    samples.push_back(s);
+  }
+  EXPECT_EQ(mode_label(samples, 0, 0), "mode 0 (410 Hz, shape (1.00, 0.00, 0.00))");
+  EXPECT_LT((mean_shape(samples, 0) - Eigen::Vector3d::UnitX()).norm(), 1e-15);
+  // One posture with a bad stiffness: the error names its own frequency and shape.
+  samples[1].modes[0][0].stiffness_n_per_m = -1.0;
+  auto map = PostureMap::build(samples, MapSettings{});
+  ASSERT_FALSE(map);
+  EXPECT_NE(map.error().message.find("sample 1, mode 0 (420 Hz, shape (-0.995, 0.0998, -0)): "
+                                     "stiffness_n_per_m = -1"),
+            std::string::npos)
+      << map.error().message;
+  EXPECT_EQ(map.error().message.find("direction"), std::string::npos) << map.error().message;
+  // Per-direction samples keep their names.
+  ModalSample plain;
+  plain.modes[1] = {mode_from_stiffness(300.0, 0.03, 1e7)};
+  EXPECT_EQ(mode_label({plain}, 1, 0), "direction y, mode 0");
+}
+
 TEST(OrientedPostureMap, InterpolatesTrackedModesAcrossTheCrossingAndKeepsShapesInItsFile) {
   std::mt19937 rng(11);
   std::vector<ModalSample> samples;

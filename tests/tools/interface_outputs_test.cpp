@@ -2,8 +2,10 @@
 // every CSV column of a command's outputs must be named, in backticks, in that command's section.
 // The commands run on the bundled data and small jobs, as a user would run them.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -277,6 +279,20 @@ TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
   ASSERT_EQ(predict.status, 0) << predict.err;
   expect_json_documented("redmill map predict", "result JSON", predict.out);
   EXPECT_EQ(json::parse(predict.out)["oriented_modes"].size(), 4u);
+  // Cross-validation names oriented modes by frequency and shape, not by a direction.
+  const CommandRun validate = redmill(tmp_.path(), {"map", "validate", "--map", "map.h5"});
+  ASSERT_EQ(validate.status, 0) << validate.err;
+  expect_json_documented("redmill map validate", "result JSON", validate.out);
+  for (const auto& e : json::parse(validate.out)["errors"]) {
+    EXPECT_EQ(e["direction"], "oriented");
+    const std::string label = e["mode_label"];
+    EXPECT_EQ(label.rfind("mode " + std::to_string(e["mode"].get<int>()) + " (", 0), 0u) << label;
+    EXPECT_NE(label.find(" Hz, shape ("), std::string::npos) << label;
+    ASSERT_EQ(e["shape"].size(), 3u);
+    const double norm = std::hypot(e["shape"][0].get<double>(), e["shape"][1].get<double>(),
+                                   e["shape"][2].get<double>());
+    EXPECT_NEAR(norm, 1.0, 1e-12);
+  }
 }
 
 TEST_F(InterfaceOutputs, CampaignGenerateProcessFrfAndFit) {
