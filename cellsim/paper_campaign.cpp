@@ -42,7 +42,9 @@ Expected<void> validate(const PaperCampaignOptions& o, const PaperCell& cell) {
   }
   for (std::size_t i = 0; i < o.postures.size(); ++i) {
     const auto& q = o.postures[i].q_rad;
-    const std::string which = "campaign options: postures row " + std::to_string(i + 1);
+    const std::string which = o.postures[i].source.empty()
+                                  ? "campaign options: postures row " + std::to_string(i + 1)
+                                  : o.postures[i].source;
     if (!q.allFinite() || !std::isfinite(o.postures[i].gamma_rad)) {
       return fail(which + ": joint angles and gamma must be finite");
     }

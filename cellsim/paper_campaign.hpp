@@ -21,6 +21,8 @@ struct RequestedPosture {
   int point_id = 0;  // recorded with the posture
   double gamma_rad = 0.0;
   JointVector q_rad = JointVector::Zero();
+  // How errors name it ("postures.csv: line 3"); empty: "campaign options: postures row N".
+  std::string source{};  // {} keeps {point_id, gamma, q} warning-free
 };
 
 struct PaperCampaignOptions {

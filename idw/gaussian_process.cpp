@@ -292,6 +292,7 @@ Expected<GaussianProcess> GaussianProcess::condition(const std::vector<JointVect
   const double sf2 = hyper.signal_std * hyper.signal_std;
   const double sn2 =
       hyper.noise_std * hyper.noise_std + options.min_noise_std * options.min_noise_std;
+  gp.noise_variance_ = sn2;
   Eigen::MatrixXd k(n, n);
   for (int a = 0; a < n; ++a) {
     k(a, a) = sf2 + sn2;
@@ -336,6 +337,36 @@ GpPrediction GaussianProcess::predict(const JointVector& q) const {
   const double var = sf2 - ks.squaredNorm();
   p.std = scale_ * std::sqrt(std::max(var, 0.0));
   return p;
+}
+
+Eigen::MatrixXd GaussianProcess::posterior_covariance(const std::vector<JointVector>& q) const {
+  const int n = static_cast<int>(x_.rows());
+  const int m = static_cast<int>(q.size());
+  const double sf2 = hyper_.signal_std * hyper_.signal_std;
+  auto kernel = [&](const auto& a, const auto& b) {
+    double r2 = 0.0;
+    for (int j = 0; j < kJoints; ++j) {
+      const double c = feature_difference(a[j], b[j], wrap_) * inv_length_[j];
+      r2 += c * c;
+    }
+    double kv = 0.0;
+    kernel_value(kernel_, r2, &kv, nullptr);
+    return sf2 * kv;
+  };
+  Eigen::MatrixXd cross(n, m);  // k(X, q), then L^-1 k(X, q)
+  for (int b = 0; b < m; ++b) {
+    for (int i = 0; i < n; ++i) cross(i, b) = kernel(x_.row(i), q[static_cast<std::size_t>(b)]);
+  }
+  cholesky_.triangularView<Eigen::Lower>().solveInPlace(cross);
+  Eigen::MatrixXd out(m, m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      out(a, b) = out(b, a) =
+          kernel(q[static_cast<std::size_t>(a)], q[static_cast<std::size_t>(b)]) -
+          cross.col(a).dot(cross.col(b));
+    }
+  }
+  return scale_ * scale_ * out;
 }
 
 std::vector<double> GaussianProcess::leave_one_out_means() const {

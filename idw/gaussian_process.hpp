@@ -93,6 +93,14 @@ class GaussianProcess {
   // [K^-1]_ii) (same reference).
   std::vector<double> leave_one_out_stds() const;
 
+  // The posterior covariance of the latent function between the queries, units of y squared:
+  // s^2 (sf^2 k(a, b) - k_a^T K^-1 k_b); its diagonal is predict()'s std squared. It does not
+  // depend on the observed values, so conditioning it on a further input (a rank-one update with
+  // noise_variance()) gives exactly the covariance that measuring there would leave.
+  Eigen::MatrixXd posterior_covariance(const std::vector<JointVector>& q) const;
+  // The variance of one observation's noise, units of y squared: s^2 (sn^2 + min_noise_std^2).
+  double noise_variance() const { return scale_ * scale_ * noise_variance_; }
+
   const GpHyperparameters& hyperparameters() const { return hyper_; }
   int samples() const { return static_cast<int>(x_.rows()); }
 
@@ -103,6 +111,7 @@ class GaussianProcess {
   bool wrap_ = true;
   GpHyperparameters hyper_;
   double mean_ = 0.0, scale_ = 1.0;
+  double noise_variance_ = 0.0;  // sn^2 + min_noise_std^2, standardised units
   Eigen::Matrix<double, Eigen::Dynamic, kJoints> x_;  // inputs (chord embedding handled in k)
   std::array<double, kJoints> inv_length_{};
   Eigen::VectorXd alpha_;     // K^-1 (y - mu) / s

@@ -124,14 +124,25 @@ Expected<CampaignDesign> design_campaign(const robot::Robot& robot,
 
 std::string postures_csv(const CampaignDesign& design) {
   std::ostringstream out;
+  const bool variance = design.method == DesignMethod::kVariance;
   out << "posture,point_id,gamma_deg,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tcp_x_mm,tcp_y_mm,"
-         "tcp_z_mm,nearest_deg\n";
+         "tcp_z_mm,nearest_deg";
+  out << (variance ? ",rho_sd_sum,objective_sd_sum,decision_sd,decision_sd_reduction\n" : "\n");
   int index = 0;
+  DecisionSd previous = design.decision_before;
   for (const auto& p : design.postures) {
     out << "D" << ++index << ',' << p.point_id << ',' << format_number(rad_to_deg(p.gamma_rad));
     for (int j = 0; j < 6; ++j) out << ',' << format_number(rad_to_deg(p.q[j]));
     for (int a = 0; a < 3; ++a) out << ',' << format_number(p.tcp_m[a] * 1e3);
-    out << ',' << format_number(rad_to_deg(p.nearest_rad)) << '\n';
+    out << ',' << format_number(rad_to_deg(p.nearest_rad));
+    if (variance) {
+      const DecisionSd& after = p.decision_after;
+      out << ',' << format_number(after.rho_sd_sum) << ','
+          << format_number(after.objective_relative_sd_sum) << ',' << format_number(after.total())
+          << ',' << format_number(previous.total() - after.total());
+      previous = after;
+    }
+    out << '\n';
   }
   return out.str();
 }
@@ -187,6 +198,7 @@ Expected<std::vector<DesignedPosture>> read_postures_csv(const std::filesystem::
                   "' is not an integer");
     }
     posture.point_id = static_cast<int>(values[0]);
+    posture.line = line_number;
     posture.gamma_rad = deg_to_rad(values[1]);
     for (int j = 0; j < 6; ++j) posture.q[j] = deg_to_rad(values[2 + static_cast<std::size_t>(j)]);
     posture.nearest_rad = std::nan("");

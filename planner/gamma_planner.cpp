@@ -163,6 +163,8 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.map_relative_sd = reach.relative_sd;
     candidate.extrapolated = reach.far || (std::isfinite(reach.relative_sd) &&
                                            reach.relative_sd > options.max_map_relative_sd);
+    candidate.sample_box_excess_rad = reach.sample_box_excess_rad;
+    candidate.outside_sample_box = reach.sample_box_excess_rad > options.sample_box_margin_rad;
   }
   if (!modes->x.empty()) {
     candidate.stiffness_n_per_m[0] = modes->x.front().stiffness_n_per_m;
@@ -640,6 +642,10 @@ Expected<void> GammaSearchOptions::check() const {
   if (!(max_map_relative_sd > 0.0) || !std::isfinite(max_map_relative_sd)) {
     return bad("gamma.max_map_relative_sd", max_map_relative_sd, "must be finite and > 0");
   }
+  if (!(sample_box_margin_rad >= 0.0) || !std::isfinite(sample_box_margin_rad)) {
+    return bad("gamma.sample_box_margin_deg", rad_to_deg(sample_box_margin_rad),
+               "must be finite and >= 0");
+  }
   if (uncertainty_draws != 0 &&
       (uncertainty_draws < 2 || uncertainty_draws > kMaxUncertaintyDraws)) {
     return bad("gamma.uncertainty_draws", uncertainty_draws,
@@ -727,6 +733,18 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
       return plan;
     }
     plan.uncertainty = inputs.mode_draws && options.uncertainty_draws > 0;
+    // Beyond the sampled box the draws cannot vouch for stability (GammaSearchOptions).
+    for (auto& row : plan.candidates) {
+      for (auto& c : row) {
+        if (!c.outside_sample_box || !std::isfinite(c.stability_probability) ||
+            c.stability_probability <= GammaSearchOptions::kOutsideBoxStabilityProbability) {
+          continue;
+        }
+        c.stability_probability = GammaSearchOptions::kOutsideBoxStabilityProbability;
+        ++plan.capped_probability_nodes;
+        if (c.feasible() && !probably_stable(c, options)) c.reason = Constraint::kUnstable;
+      }
+    }
     if (plan.uncertainty) draw_objectives(inputs, options, plan);
   } else {
     plan.threads = 1;
@@ -746,6 +764,7 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
     for (int g = 0; g < n_gamma; ++g) {
       point.removed[static_cast<int>(row[g].reason)] += row[g].feasible() ? 0 : 1;
       plan.extrapolated_nodes += row[g].extrapolated ? 1 : 0;
+      plan.outside_sample_box_nodes += row[g].outside_sample_box ? 1 : 0;
       plan.low_probability_nodes += row[g].reason == Constraint::kUnstable && row[g].stable ? 1 : 0;
       if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
     }

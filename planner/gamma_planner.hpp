@@ -79,6 +79,10 @@ struct MapReach {
   // GP: the largest predictive sd relative to the value over the modal parameters; NaN for IDW
   // (no variance).
   double relative_sd = std::numeric_limits<double>::quiet_NaN();
+  // How far beyond the samples' joint box the posture lies: the largest amount by which one of
+  // its joints is below the samples' smallest or above their largest angle of that joint (rad,
+  // no wrapping); 0 inside the box.
+  double sample_box_excess_rad = 0.0;
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
 
@@ -142,6 +146,12 @@ struct GammaSearchOptions {
   Extrapolation extrapolation = Extrapolation::kRefuse;
   // A GP prediction whose largest relative sd exceeds this is an extrapolation too (> 0).
   double max_map_relative_sd = 0.25;
+  // A node whose joints leave the map's sample box (MapReach::sample_box_excess_rad) by more than
+  // this is outside the sampled box: the map extrapolates there, and its draws, centred on that
+  // extrapolation, cannot vouch for stability, so its stability probability is capped at
+  // kOutsideBoxStabilityProbability (>= 0).
+  double sample_box_margin_rad = deg_to_rad(0.1);
+  static constexpr double kOutsideBoxStabilityProbability = 0.25;
   // Uncertainty to the decision (PlannerInputs::mode_draws, planner/node_uncertainty.hpp): joint
   // posterior draws of the modes per node (0 = off; else >= 2, at most kMaxUncertaintyDraws).
   int uncertainty_draws = 32;
@@ -191,6 +201,10 @@ struct GammaCandidate {
   double map_nearest_sample_distance_rad = std::numeric_limits<double>::quiet_NaN();
   double map_relative_sd = std::numeric_limits<double>::quiet_NaN();
   bool extrapolated = false;  // far from every sample or relative sd above the limit
+  // MapReach::sample_box_excess_rad (NaN when not evaluated), and whether it exceeds
+  // GammaSearchOptions::sample_box_margin_rad.
+  double sample_box_excess_rad = std::numeric_limits<double>::quiet_NaN();
+  bool outside_sample_box = false;
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for
@@ -265,6 +279,10 @@ struct GammaPlan {
   // (their point prediction was stable; reason kUnstable).
   bool uncertainty = false;
   int low_probability_nodes = 0;
+  // Nodes outside the map's sampled joint box (GammaCandidate::outside_sample_box), and those of
+  // them whose stability probability was capped (GammaSearchOptions::sample_box_margin_rad).
+  int outside_sample_box_nodes = 0;
+  int capped_probability_nodes = 0;
   SweepStats sweep;
 
   std::string brief_report() const;

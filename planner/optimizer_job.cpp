@@ -82,6 +82,11 @@ FileSchema make_schema() {
             .positive()
             .doc("GP map: a node whose largest relative predictive sd exceeds this is beyond the "
                  "map's reach"),
+        K("sample_box_margin_deg", KeyType::kReal, "deg")
+            .fallback(message_number(rad_to_deg(g.sample_box_margin_rad)))
+            .at_least(0.0)
+            .doc("GP map: a node whose joints leave the samples' joint box by more than this is "
+                 "outside it; its stability probability is capped at 0.25"),
         K("uncertainty_draws", KeyType::kInteger)
             .fallback(std::to_string(g.uncertainty_draws))
             .at_least(0)
@@ -167,6 +172,9 @@ Expected<void> read_gamma(const TomlTable& t, GammaSearchOptions& o) {
   if (!weight) return tl::unexpected(weight.error());
   if (*weight) o.joint_jump_weight_per_rad = rad_to_deg(**weight);
   if (auto ok = assign(t.real("max_map_relative_sd"), o.max_map_relative_sd); !ok) return ok;
+  if (auto ok = assign_deg(t.real("sample_box_margin_deg"), o.sample_box_margin_rad); !ok) {
+    return ok;
+  }
   for (auto ok : {assign(t.integer("uncertainty_draws"), o.uncertainty_draws),
                   assign(t.real("min_stability_probability"), o.min_stability_probability),
                   assign(t.real("objective_quantile"), o.objective_quantile)}) {

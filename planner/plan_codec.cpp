@@ -6,9 +6,9 @@ namespace {
 // A new field of one of these types must be added to put() and get() below (else a run over
 // several processes would lose it): the sizes are those of today's fields on x86-64 libstdc++.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(GammaCandidate) == 544, "GammaCandidate changed: update plan_codec.cpp");
+static_assert(sizeof(GammaCandidate) == 560, "GammaCandidate changed: update plan_codec.cpp");
 static_assert(sizeof(PointPlan) == 56, "PointPlan changed: update plan_codec.cpp");
-static_assert(sizeof(GammaPlan) == 360, "GammaPlan changed: update plan_codec.cpp");
+static_assert(sizeof(GammaPlan) == 368, "GammaPlan changed: update plan_codec.cpp");
 static_assert(sizeof(ClPoint) == 96, "ClPoint changed: update plan_codec.cpp");
 static_assert(sizeof(PlacementOutcome) == 304, "PlacementOutcome changed: update plan_codec.cpp");
 #endif
@@ -104,6 +104,8 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.map_nearest_sample_distance_rad);
   out.put(c.map_relative_sd);
   out.put(c.extrapolated);
+  out.put(c.sample_box_excess_rad);
+  out.put(c.outside_sample_box);
   out.put(c.spectral_radius_mean);
   out.put(c.stability_probability);
   out.put(c.objective_mean);
@@ -134,6 +136,8 @@ void get(ByteReader& in, GammaCandidate& c) {
   in.get(c.map_nearest_sample_distance_rad);
   in.get(c.map_relative_sd);
   in.get(c.extrapolated);
+  in.get(c.sample_box_excess_rad);
+  in.get(c.outside_sample_box);
   in.get(c.spectral_radius_mean);
   in.get(c.stability_probability);
   in.get(c.objective_mean);
@@ -173,6 +177,8 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   out.put(plan.extrapolated_nodes);
   out.put(plan.uncertainty);
   out.put(plan.low_probability_nodes);
+  out.put(plan.outside_sample_box_nodes);
+  out.put(plan.capped_probability_nodes);
   out.put(plan.sweep);
 }
 
@@ -200,6 +206,8 @@ void get(ByteReader& in, GammaPlan& plan) {
   in.get(plan.extrapolated_nodes);
   in.get(plan.uncertainty);
   in.get(plan.low_probability_nodes);
+  in.get(plan.outside_sample_box_nodes);
+  in.get(plan.capped_probability_nodes);
   in.get(plan.sweep);
 }
 

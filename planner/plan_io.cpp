@@ -79,7 +79,8 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
          "kx_n_per_m,ky_n_per_m,fx_hz,fy_hz,branch"
       << kPathColumns
       << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
-         "stability_probability,objective_mean,objective_sd\n";
+         "stability_probability,objective_mean,objective_sd,sample_box_excess_deg,"
+         "outside_sample_box\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -103,7 +104,11 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
           << number(c.map_relative_sd) << ',' << (reached ? format_bool(c.extrapolated) : "");
       // Uncertainty (empty without draws: an IDW map, or a node not evaluated).
       out << ',' << number(c.spectral_radius_mean) << ',' << number(c.stability_probability) << ','
-          << number(c.objective_mean) << ',' << number(c.objective_sd) << '\n';
+          << number(c.objective_mean) << ',' << number(c.objective_sd);
+      // The sampled joint box (empty where the map was not asked).
+      const bool boxed = std::isfinite(c.sample_box_excess_rad);
+      out << ',' << number(rad_to_deg(c.sample_box_excess_rad)) << ','
+          << (boxed ? format_bool(c.outside_sample_box) : "") << '\n';
     }
   }
   return out.str();
@@ -182,6 +187,9 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["min_stability_probability"] = options.min_stability_probability;
   root["objective_quantile"] = options.objective_quantile;
   root["low_probability_nodes"] = plan.low_probability_nodes;
+  root["sample_box_margin_deg"] = rad_to_deg(options.sample_box_margin_rad);
+  root["outside_sample_box_nodes"] = plan.outside_sample_box_nodes;
+  root["capped_probability_nodes"] = plan.capped_probability_nodes;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;
   root["message"] = plan.message;

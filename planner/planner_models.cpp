@@ -1,5 +1,6 @@
 #include "planner/planner_models.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include "idw/posterior_draws.hpp"
@@ -26,9 +27,12 @@ ModesAtPosture modes_from_map(const idw::PostureMap& map) {
 }
 
 ReachAtPosture reach_from_map(const idw::PostureMap& map) {
-  return [&map](const robot::JointVector& q) {
+  const robot::JointVector low = map.joint_min_rad(), high = map.joint_max_rad();
+  return [&map, low, high](const robot::JointVector& q) {
     const idw::MapPrediction prediction = map.predict(q);
     MapReach reach;
+    reach.sample_box_excess_rad =
+        std::max(0.0, std::max((low - q).maxCoeff(), (q - high).maxCoeff()));
     reach.nearest_sample_distance_rad = prediction.nearest_distance_rad;
     reach.far = prediction.far;
     if (map.settings().method == idw::MapMethod::kGaussianProcess) {

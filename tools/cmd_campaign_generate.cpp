@@ -97,7 +97,7 @@ void setup(CLI::App& root) {
     bool no_spindle_mode = false;
     bool triaxial = false;
     std::string cell_model = "diagonal";
-    std::string postures;
+    std::vector<std::string> postures;
     bool allow_large = false;
   };
   auto a = std::make_shared<Args>();
@@ -137,7 +137,8 @@ void setup(CLI::App& root) {
   auto* postures = generate->add_option(
       "--postures", a->postures,
       "Simulate exactly the postures of this CSV (redmill campaign design: point_id, gamma_deg, "
-      "q1_deg..q6_deg) instead of --points x the gamma grid");
+      "q1_deg..q6_deg) instead of --points x the gamma grid; repeat it to simulate several "
+      "files' postures in order");
   postures->excludes("--points")
       ->excludes("--gamma-min-deg")
       ->excludes("--gamma-max-deg")
@@ -169,10 +170,13 @@ void setup(CLI::App& root) {
     options.good_hits = a->hits;
     options.bad_hit_every = a->bad_every;
     options.triaxial = a->triaxial;
-    if (!a->postures.empty()) {
-      auto requested = planner::read_postures_csv(a->postures);
+    for (const auto& file : a->postures) {
+      auto requested = planner::read_postures_csv(file);
       if (!requested) throw CommandError(requested.error().message);
-      for (const auto& p : *requested) options.postures.push_back({p.point_id, p.gamma_rad, p.q});
+      for (const auto& p : *requested) {
+        options.postures.push_back(
+            {p.point_id, p.gamma_rad, p.q, file + ": line " + std::to_string(p.line)});
+      }
     }
     auto generated =
         cellsim::generate_paper_campaign(cell, options, terminal_progress_bar("generating"));

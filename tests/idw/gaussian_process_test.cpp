@@ -110,6 +110,62 @@ TEST(GaussianProcess, RecoversASmoothFunctionAndItsUncertainty) {
   EXPECT_NEAR(gp->predict(a).std, gp->predict(b).std, 1e-9);  // ill-conditioned K: round-off
 }
 
+TEST(GaussianProcess, PosteriorCovarianceUpdatedOnAnInputIsTheGpConditionedThere) {
+  // 6 samples of a smooth function of joints 4 and 5; the covariance over 5 queries, updated on
+  // a new input (rank one with the noise variance), against a GP conditioned on that input too
+  // with the same hyperparameters (its targets are re-standardised: the new one is the old mean,
+  // so the sample sd scales by sqrt((n - 1) / n) and the covariance in target units with it).
+  std::vector<JointVector> x;
+  std::vector<double> y;
+  for (int i = 0; i < 6; ++i) {
+    JointVector q = JointVector::Zero();
+    q[3] = -1.0 + 0.4 * i;
+    q[4] = 0.3 * std::sin(1.7 * i);
+    x.push_back(q);
+    y.push_back(std::sin(q[3]) + 0.5 * q[4]);
+  }
+  GpOptions options;
+  options.log_targets = false;
+  GpHyperparameters hyper;
+  hyper.length_scale = {1, 1, 1, 0.8, 0.6, 1};
+  hyper.signal_std = 1.2;
+  hyper.noise_std = 0.05;
+  auto gp = GaussianProcess::condition(x, y, hyper, options);
+  ASSERT_TRUE(gp);
+  std::vector<JointVector> queries;
+  for (int i = 0; i < 5; ++i) {
+    JointVector q = JointVector::Zero();
+    q[3] = -0.9 + 0.45 * i;
+    q[4] = 0.2 - 0.1 * i;
+    queries.push_back(q);
+  }
+  JointVector added = JointVector::Zero();
+  added[3] = 0.5;
+  added[4] = -0.25;
+  queries.push_back(added);
+  Eigen::MatrixXd s = gp->posterior_covariance(queries);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(std::sqrt(s(i, i)), gp->predict(queries[static_cast<std::size_t>(i)]).std, 1e-9);
+  }
+  const Eigen::VectorXd column = s.col(5);
+  const Eigen::MatrixXd updated =
+      s - column * column.transpose() / (s(5, 5) + gp->noise_variance());
+  double mean = 0.0;
+  for (double v : y) mean += v;
+  mean /= static_cast<double>(y.size());
+  x.push_back(added);
+  y.push_back(mean);
+  auto more = GaussianProcess::condition(x, y, hyper, options);
+  ASSERT_TRUE(more);
+  const double ratio = 6.0 / 5.0;  // (old sd / new sd)^2
+  const Eigen::MatrixXd expected = ratio * more->posterior_covariance(queries);
+  EXPECT_LT((updated - expected).cwiseAbs().maxCoeff(), 1e-10 * s.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(ratio * more->noise_variance(), gp->noise_variance(), 1e-15);
+  // The update is a real change: the added input's own variance drops to below the noise.
+  EXPECT_LT(updated(5, 5), gp->noise_variance());
+  EXPECT_GT(s(5, 5), 10.0 * updated(5, 5));
+}
+
 TEST(PostureMapCrossValidation, GpBeatsIdwOnASmoothFunction) {
   const auto samples = smooth_samples(30, 4);
   MapSettings idw;

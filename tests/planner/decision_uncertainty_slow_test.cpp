@@ -96,7 +96,7 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
   // Calibration table: predicted probability bins against the fraction truly stable.
   const double edges[] = {0.0, 0.05, 0.5, 0.95, 1.0 + 1e-12};
   int count[4] = {}, truly_stable[4] = {};
-  int nodes = 0, truly_unstable = 0, confident_outside = 0;
+  int nodes = 0, truly_unstable = 0, outside = 0;
   for (std::size_t p = 0; p < plan->candidates.size(); ++p) {
     for (std::size_t g = 0; g < plan->candidates[p].size(); ++g) {
       const auto& node = plan->candidates[p][g];
@@ -109,30 +109,35 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
           truly_stable[b] += rho_true < 1.0 ? 1 : 0;
         }
       }
+      const bool inside = (node.q.array() >= c.map.joint_min_rad().array() - 1e-9).all() &&
+                          (node.q.array() <= c.map.joint_max_rad().array() + 1e-9).all();
+      if (!inside) ++outside;
+      // Beyond the sampled box (by more than the margin) the probability is capped.
+      EXPECT_EQ(node.outside_sample_box,
+                node.sample_box_excess_rad > flag_options(2).sample_box_margin_rad);
+      if (node.outside_sample_box) {
+        EXPECT_LE(node.stability_probability, GammaSearchOptions::kOutsideBoxStabilityProbability);
+      }
       if (rho_true >= 1.0) {
         ++truly_unstable;
-        // Inside the campaign's joint box (the map's record); beyond it the map extrapolates and
-        // its point prediction may be on the wrong side of the limit: counted and printed.
-        const bool inside = (node.q.array() >= c.map.joint_min_rad().array() - 1e-9).all() &&
-                            (node.q.array() <= c.map.joint_max_rad().array() + 1e-9).all();
-        if (!inside) {
-          confident_outside += node.stability_probability >= 0.5 ? 1 : 0;
-          continue;
-        }
+        // Every truly unstable node, inside the campaign's joint box or beyond it.
         EXPECT_LT(node.stability_probability, 0.5)
             << "point " << c.path[p].id << " gamma " << rad_to_deg(node.gamma_rad) << ": true rho "
             << rho_true << ", predicted " << node.spectral_radius << ", "
             << node.stability_draws_evaluated << " draws solved, map relative sd "
-            << node.map_relative_sd << ", extrapolated " << node.extrapolated;
+            << node.map_relative_sd << ", box excess " << rad_to_deg(node.sample_box_excess_rad)
+            << " deg, extrapolated " << node.extrapolated;
       }
     }
   }
   EXPECT_GT(nodes, 200);
   EXPECT_GT(truly_unstable, 20);  // the cut crosses the stability limit over the sweep
+  EXPECT_GT(plan->outside_sample_box_nodes, 0);  // gamma +-45 deg, beyond the sampled +-40
   std::printf(
-      "calibration, 18 postures, %d nodes (%d truly unstable; %d of them outside the campaign's "
-      "joint box with stability_probability >= 0.5):\n",
-      nodes, truly_unstable, confident_outside);
+      "calibration, 18 postures, %d nodes (%d truly unstable, %d outside the campaign's joint "
+      "box, %d of them beyond the margin, %d capped):\n",
+      nodes, truly_unstable, outside, plan->outside_sample_box_nodes,
+      plan->capped_probability_nodes);
   for (int b = 0; b < 4; ++b) {
     std::printf("  P in [%.2f, %.2f): %d nodes, %.3f truly stable\n", edges[b],
                 std::min(1.0, edges[b + 1]), count[b],

@@ -129,8 +129,9 @@ TEST(OptimizerJob, ErrorsNameFileKeyAndValue) {
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "treads = 3")),
             "job.toml: gamma.treads = 3: unknown key (valid keys of [gamma]: min_deg, max_deg, "
             "step_deg, objective, smooth, joint_jump_weight_per_deg, max_joint_jump_deg, threads, "
-            "extrapolation, max_map_relative_sd, uncertainty_draws, min_stability_probability, "
-            "objective_quantile, dynamics, warm_start, reuse_tolerance, adaptive_stride, "
+            "extrapolation, max_map_relative_sd, sample_box_margin_deg, uncertainty_draws, "
+            "min_stability_probability, objective_quantile, dynamics, warm_start, reuse_tolerance, "
+            "adaptive_stride, "
             "adaptive_rho_tolerance, adaptive_dri_tolerance)");
   EXPECT_EQ(error_of(replaced(t, "adaptive_stride = 6", "adaptive_stride = 0")),
             "job.toml: gamma.adaptive_stride = 0: must lie in [1, 1024]");
@@ -174,6 +175,12 @@ TEST(OptimizerJob, UncertaintyKeysAreReadAndCheckedNamingFileKeyAndValue) {
                           std::string("threads = 3\nmin_stability_probability = ") + bad)),
         std::string("job.toml: gamma.min_stability_probability = ") + bad + ": must be in (0, 1)");
   }
+  EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nsample_box_margin_deg = -1")),
+            "job.toml: gamma.sample_box_margin_deg = -1: must be not negative");
+  auto margin = parse(replaced(t, "threads = 3", "threads = 3\nsample_box_margin_deg = 3"));
+  ASSERT_TRUE(margin) << margin.error().message;
+  EXPECT_NEAR(margin->options.sample_box_margin_rad, deg_to_rad(3.0), 1e-15);
+  EXPECT_NEAR(defaults->options.sample_box_margin_rad, deg_to_rad(0.1), 1e-15);
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nobjective_quantile = 0.2")),
             "job.toml: gamma.objective_quantile = 0.2: must be 0 (the mean) or in [0.5, 1)");
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nuncertainty_draws = 1")),
