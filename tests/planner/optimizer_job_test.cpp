@@ -176,7 +176,7 @@ TEST(OptimizerJob, UncertaintyKeysAreReadAndCheckedNamingFileKeyAndValue) {
         std::string("job.toml: gamma.min_stability_probability = ") + bad + ": must be in (0, 1)");
   }
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nsample_box_margin_deg = -1")),
-            "job.toml: gamma.sample_box_margin_deg = -1: must be not negative");
+            "job.toml: gamma.sample_box_margin_deg = -1: must not be negative");
   auto margin = parse(replaced(t, "threads = 3", "threads = 3\nsample_box_margin_deg = 3"));
   ASSERT_TRUE(margin) << margin.error().message;
   EXPECT_NEAR(margin->options.sample_box_margin_rad, deg_to_rad(3.0), 1e-15);
