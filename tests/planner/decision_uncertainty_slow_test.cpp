@@ -3,6 +3,7 @@
 // synthetic cell's ground truth (computed here, not stored) and against solving every draw.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -180,7 +181,11 @@ TEST(DecisionUncertainty, ScreenedAndEarlyExitNodesAgreeWithSolvingEveryDraw) {
         ASSERT_TRUE(sdm.has_value());
         stable += sdm->spectral_radius < 1.0 ? 1 : 0;
       }
-      const double exact = stable / 32.0;
+      // Beyond the sampled joint box the reported probability is capped.
+      const double exact =
+          node.outside_sample_box
+              ? std::min(stable / 32.0, GammaSearchOptions::kOutsideBoxStabilityProbability)
+              : stable / 32.0;
       if (node.stability_draws_evaluated == 32) {
         EXPECT_DOUBLE_EQ(node.stability_probability, exact);
       } else {
