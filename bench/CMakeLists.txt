@@ -16,3 +16,9 @@ if(TARGET redmill_planner_bench)  # issue 19: a 1e5-point path with the path sho
   target_link_libraries(redmill_planner_path_bench PRIVATE redmill::planner redmill_cellsim)
   target_include_directories(redmill_planner_path_bench PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
+if(TARGET redmill_planner_bench)  # issue 17: regret of the plan against the cell's ground truth
+  add_executable(redmill_regret_bench regret_bench.cpp)
+  target_link_libraries(redmill_regret_bench PRIVATE redmill::planner redmill_cellsim)
+  target_include_directories(redmill_regret_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(redmill_regret_bench PRIVATE REDMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -109,17 +109,39 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
   return count;
 }
 
+// The larger of twice the largest nearest-neighbour distance among the samples and the longest
+// edge of their minimum spanning tree (the smallest distance at which the samples form one
+// connected cloud). The second matters for a structured campaign: 6 points x gamma {-40, 0, 40}
+// has near neighbours at the other points and 40 deg of gamma between its layers, and a posture
+// halfway between two layers is an interpolation, not an extrapolation.
 double automatic_far_distance(const std::vector<JointVector>& q, const JointMetric& metric) {
   if (q.size() < 2) return std::numeric_limits<double>::infinity();
-  double largest = 0.0;
+  double largest_nearest = 0.0;
   for (std::size_t a = 0; a < q.size(); ++a) {
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < q.size(); ++b) {
       if (a != b) nearest = std::min(nearest, joint_distance(q[a], q[b], metric));
     }
-    largest = std::max(largest, nearest);
+    largest_nearest = std::max(largest_nearest, nearest);
   }
-  return 2.0 * largest;
+  // Prim's algorithm: to_tree[b] is the distance from sample b to the tree grown so far.
+  std::vector<double> to_tree(q.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> in_tree(q.size(), false);
+  double longest_edge = 0.0;
+  std::size_t added = 0;
+  for (std::size_t step = 0; step < q.size(); ++step) {
+    in_tree[added] = true;
+    std::size_t next = q.size();
+    for (std::size_t b = 0; b < q.size(); ++b) {
+      if (in_tree[b]) continue;
+      to_tree[b] = std::min(to_tree[b], joint_distance(q[added], q[b], metric));
+      if (next == q.size() || to_tree[b] < to_tree[next]) next = b;
+    }
+    if (next == q.size()) break;
+    longest_edge = std::max(longest_edge, to_tree[next]);
+    added = next;
+  }
+  return std::max(2.0 * largest_nearest, longest_edge);
 }
 
 std::vector<double> targets(const std::vector<ModalSample>& samples, int d, int r, ModalParameter p,
@@ -233,6 +255,28 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make) {
         gp_.push_back(std::move(model));
       }
     }
+  }
+  if (!oriented()) return {};
+  // The shapes of an oriented GP map: the components of the tracked (sign-aligned) sample
+  // shapes, with the stiffness GP's hyperparameters. IDW weights of all samples (the paper's
+  // power 1) average shapes that turn with the posture into a wrong direction between samples.
+  GpOptions linear = settings_.gp;
+  linear.log_targets = false;
+  for (int r = 0; r < mode_count_[0]; ++r) {
+    const GpHyperparameters& hyper =
+        gp_[static_cast<std::size_t>(3 * r + 2)].gp.hyperparameters();  // x list, mode r, k
+    std::array<GaussianProcess, 3> components;
+    for (int c = 0; c < 3; ++c) {
+      std::vector<double> y;
+      for (const auto& s : samples_) y.push_back(s.shapes[static_cast<std::size_t>(r)][c]);
+      auto gp = GaussianProcess::condition(q_, y, hyper, linear);
+      if (!gp) {
+        return fail("posture map: oriented mode " + std::to_string(r) + ", shape component " +
+                    std::to_string(c) + ": " + gp.error().message);
+      }
+      components[static_cast<std::size_t>(c)] = std::move(*gp);
+    }
+    shape_gp_.push_back(std::move(components));
   }
   return {};
 }
@@ -356,12 +400,18 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
     }
   }
   if (oriented()) {
+    const bool gp_shapes = shape_gp_.size() == static_cast<std::size_t>(mode_count_[0]);
     const IdwWeights shape_weights =
-        settings_.method == MapMethod::kIdw ? w : idw_weights(q_, q, settings_.idw);
+        settings_.method == MapMethod::kIdw || gp_shapes ? w : idw_weights(q_, q, settings_.idw);
     for (int r = 0; r < mode_count_[0]; ++r) {
       Eigen::Vector3d u = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < shape_weights.sample.size(); ++i) {
-        u += shape_weights.weight[i] * samples_[shape_weights.sample[i]].shapes[r];
+      if (gp_shapes) {
+        for (int c = 0; c < 3; ++c)
+          u[c] = shape_gp_[static_cast<std::size_t>(r)][c].predict(q).mean;
+      } else {
+        for (std::size_t i = 0; i < shape_weights.sample.size(); ++i) {
+          u += shape_weights.weight[i] * samples_[shape_weights.sample[i]].shapes[r];
+        }
       }
       // Tracked shapes are sign-aligned, so their weighted sum only shrinks where neighbours'
       // shapes disagree a lot: say so.

@@ -52,7 +52,8 @@ struct MapSettings {
   IdwOptions idw;  // used by kIdw (and for the nearest-sample distance of both methods)
   GpOptions gp;    // used by kGaussianProcess
   // A query farther than this from every sample (IDW metric, rad) gets a warning. 0 = automatic:
-  // twice the largest nearest-neighbour distance among the samples.
+  // the larger of twice the largest nearest-neighbour distance among the samples and the longest
+  // edge of their minimum spanning tree.
   double far_distance_rad = 0.0;
 
   Expected<void> validate() const;
@@ -72,8 +73,10 @@ struct PredictedMode {
 
 struct MapPrediction {
   std::array<std::vector<PredictedMode>, kDirections> modes;
-  // Oriented map: the unit base-frame shape of modes[0][r] (the IDW-weighted sum of the tracked
-  // sample shapes, normalised; IDW weights with the map's IDW options for both methods).
+  // Oriented map: the unit base-frame shape of modes[0][r], normalised: IDW, the IDW-weighted sum
+  // of the tracked sample shapes; GP, the GP means of the shape components, conditioned on the
+  // tracked sample shapes with the hyperparameters of the mode's stiffness GP (the shapes and k
+  // come from the same compliance, so they vary over the same joint scales).
   std::vector<Eigen::Vector3d> shapes;
   double nearest_distance_rad = 0.0;  // IDW metric
   int nearest_sample = -1;
@@ -143,6 +146,9 @@ class PostureMap {
   std::array<int, kDirections> mode_count_{};
   double far_distance_ = 0.0;
   std::vector<GpParameterModel> gp_;
+  // Oriented GP map: per mode, the GPs of the shape's x, y, z components (conditioned with the
+  // hyperparameters of the mode's stiffness GP; not fitted, not stored in map files).
+  std::vector<std::array<GaussianProcess, 3>> shape_gp_;
   MapRecord record_;
   double tracking_worst_mac_ = 1.0;
   std::vector<std::string> tracking_ambiguities_;

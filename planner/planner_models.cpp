@@ -1,6 +1,7 @@
 #include "planner/planner_models.hpp"
 
 #include <memory>
+#include <string>
 
 #include "idw/posterior_draws.hpp"
 
@@ -42,12 +43,28 @@ ModeDrawsAtPosture mode_draws_from_map(const idw::PostureMap& map, int draws) {
   auto sampler = idw::PosteriorSampler::make(map, draws);
   if (!sampler) return {};
   auto shared = std::make_shared<const idw::PosteriorSampler>(std::move(*sampler));
-  return [shared](const robot::JointVector& q) -> Expected<std::vector<stability::ToolTipModes>> {
+  // An oriented map draws f, zeta and k of its tracked modes (the x list); their shapes are the
+  // map's prediction at q (IDW-weighted, not drawn), as modes_from_map gives them.
+  const idw::PostureMap* oriented = map.oriented() ? &map : nullptr;
+  return [shared,
+          oriented](const robot::JointVector& q) -> Expected<std::vector<stability::ToolTipModes>> {
+    std::vector<Eigen::Vector3d> shapes;
+    if (oriented != nullptr) shapes = oriented->predict(q).shapes;
     std::vector<stability::ToolTipModes> out;
     for (auto& draw : shared->draw(q)) {
       stability::ToolTipModes modes;
-      modes.x = std::move(draw[0]);
-      modes.y = std::move(draw[1]);
+      if (oriented != nullptr) {
+        if (draw[0].size() != shapes.size()) {
+          return fail("map: an oriented draw has " + std::to_string(draw[0].size()) +
+                      " modes for " + std::to_string(shapes.size()) + " shapes");
+        }
+        for (std::size_t r = 0; r < shapes.size(); ++r) {
+          modes.oriented.push_back({draw[0][r], shapes[r]});
+        }
+      } else {
+        modes.x = std::move(draw[0]);
+        modes.y = std::move(draw[1]);
+      }
       out.push_back(std::move(modes));
     }
     return out;

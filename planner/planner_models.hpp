@@ -16,7 +16,8 @@ ReachAtPosture reach_from_map(const idw::PostureMap& map);
 
 // Joint posterior draws of the modes at q (idw/posterior_draws.hpp: `draws` per posture, the same
 // standard normals at every posture). Empty for a map without predictive variance (IDW): the
-// planner then uses the point values.
+// planner then uses the point values. An oriented map's draws carry the shapes the map predicts
+// at q (the shapes are not drawn). The map must outlive the function.
 ModeDrawsAtPosture mode_draws_from_map(const idw::PostureMap& map, int draws);
 
 // One stability::dynamic_response call per (point, gamma), with one workspace per thread.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -216,6 +217,44 @@ TEST(IdwFrf, IsTheWeightedSumOfSampleFrfs) {
   auto bad = interpolate_frf(q, frfs, query, options);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("sample 3"), std::string::npos) << bad.error().message;
+}
+
+// Two layers of six samples 0.05 rad apart along joint 1, the layers 1.4 rad apart along joint 6
+// (as a campaign of 6 points x 3 gamma): the automatic far distance is the longest edge of the
+// samples' minimum spanning tree (1.4), not twice the nearest-neighbour distance (0.1), so a
+// posture halfway between the layers is not far and one 1.5 rad beyond a layer is.
+TEST(IdwMap, AutomaticFarDistanceSpansTheGapsBetweenLayersOfSamples) {
+  std::vector<JointVector> q;
+  for (double layer : {-0.7, 0.7}) {
+    for (int i = 0; i < 6; ++i) {
+      JointVector p = JointVector::Zero();
+      p[0] = 0.05 * i;
+      p[5] = layer;
+      q.push_back(p);
+    }
+  }
+  auto map = PostureMap::build(modal_samples(q, 3), MapSettings{});
+  ASSERT_TRUE(map.has_value()) << map.error().message;
+  EXPECT_NEAR(map->far_distance_rad(), 1.4, 1e-12);
+  JointVector between = JointVector::Zero();
+  between[0] = 0.1;
+  EXPECT_FALSE(map->predict(between).far);
+  JointVector beyond = between;
+  beyond[5] = 2.2;
+  EXPECT_TRUE(map->predict(beyond).far);
+  // Scattered samples: twice the largest nearest-neighbour distance is the larger of the two.
+  const auto scattered = random_postures(40, 5);
+  auto dense = PostureMap::build(modal_samples(scattered, 6), MapSettings{});
+  ASSERT_TRUE(dense.has_value());
+  double largest_nearest = 0.0;
+  for (std::size_t a = 0; a < scattered.size(); ++a) {
+    double nearest = 1e300;
+    for (std::size_t b = 0; b < scattered.size(); ++b) {
+      if (a != b) nearest = std::min(nearest, joint_distance(scattered[a], scattered[b], {}));
+    }
+    largest_nearest = std::max(largest_nearest, nearest);
+  }
+  EXPECT_GE(dense->far_distance_rad(), 2.0 * largest_nearest - 1e-12);
 }
 
 TEST(IdwOptions, RejectsBadSettings) {

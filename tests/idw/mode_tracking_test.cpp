@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -166,6 +167,63 @@ TEST(OrientedPostureMap, InterpolatesTrackedModesAcrossTheCrossingAndKeepsShapes
     EXPECT_LT((after.shapes[r] - before.shapes[r]).norm(), 1e-14);
     EXPECT_EQ(after.modes[0][r].mode.natural_frequency_hz,
               before.modes[0][r].mode.natural_frequency_hz);
+  }
+}
+
+// A GP oriented map takes its shapes from GPs of the shape components (with the mode's stiffness
+// GP's hyperparameters): between samples 15 deg of turn apart it follows the turning shape, where
+// IDW of all samples with the paper's power 1 averages far-away shapes into a wrong direction.
+TEST(OrientedPostureMap, GpShapesFollowAShapeThatTurnsBetweenSamples) {
+  auto shaped_at = [](double t) {
+    const double angle = t * kPi / 3.0;  // 0 -> 60 deg
+    return std::vector<ShapedMode>{
+        {mode_from_stiffness(300.0 + 50.0 * t, 0.03, 1e7 * (1.0 + t)),
+         Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0)},
+        {mode_from_stiffness(500.0 - 50.0 * t, 0.04, 2e7 * (1.0 - 0.4 * t)),
+         Eigen::Vector3d(-std::sin(angle), std::cos(angle), 0.0)}};
+  };
+  std::vector<ModalSample> samples;
+  for (int i = 0; i <= 4; ++i) {
+    const double t = 0.25 * i;
+    ModalSample s;
+    s.posture_index = i;
+    s.q_rad = posture_at(t);
+    for (const auto& m : shaped_at(t)) {
+      s.modes[0].push_back(m.mode);
+      s.shapes.push_back(m.shape);
+    }
+    samples.push_back(std::move(s));
+  }
+  MapSettings gp;
+  gp.method = MapMethod::kGaussianProcess;
+  auto map = PostureMap::build(samples, gp);
+  ASSERT_TRUE(map) << map.error().message;
+  auto idw_map = PostureMap::build(samples, MapSettings{});
+  ASSERT_TRUE(idw_map);
+  double worst_gp_deg = 0.0, worst_idw_deg = 0.0;
+  for (double t : {0.125, 0.375, 0.625, 0.875}) {
+    const Eigen::Vector3d truth = shaped_at(t)[0].shape;
+    const auto angle_deg = [&truth](const Eigen::Vector3d& u) {
+      return std::acos(std::min(1.0, std::abs(u.dot(truth)))) / kRadPerDeg;
+    };
+    const MapPrediction p = map->predict(posture_at(t));
+    ASSERT_EQ(p.shapes.size(), 2u);
+    EXPECT_NEAR(p.shapes[0].norm(), 1.0, 1e-12);
+    worst_gp_deg = std::max(worst_gp_deg, angle_deg(p.shapes[0]));
+    worst_idw_deg = std::max(worst_idw_deg, angle_deg(idw_map->predict(posture_at(t)).shapes[0]));
+  }
+  EXPECT_LT(worst_gp_deg, 1.0);
+  EXPECT_GT(worst_idw_deg, 3.0);
+  // A map file's GP map rebuilds the same shapes.
+  const testing::TemporaryFolder folder;
+  ASSERT_TRUE(write_map(folder / "gp.h5", *map));
+  auto read = read_map(folder / "gp.h5");
+  ASSERT_TRUE(read) << read.error().message;
+  const MapPrediction before = map->predict(posture_at(0.3));
+  const MapPrediction after = read->predict(posture_at(0.3));
+  ASSERT_EQ(after.shapes.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_LT((after.shapes[r] - before.shapes[r]).norm(), 1e-9);
   }
 }
 
