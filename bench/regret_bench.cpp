@@ -5,7 +5,9 @@
 //        same 15 points x gamma -40..40 by 10 simulated with --cell-model when that differs
 //   45   the 15 points x gamma {-40, 0, 40}
 //   18   6 points (1, 4, 7, 10, 13, 15 of the path) x gamma {-40, 0, 40}
-//   18r  18 postures drawn from the 135 (seed 1; >= 5 points, >= 3 gamma)
+//   18s1..3  18 postures drawn from the 135 (seeds 1, 2, 3; >= 5 points, >= 3 gamma, gamma -40
+//        and 40 among them)
+//   18r  18 postures drawn from the 135 (seed 1; >= 5 points, >= 3 gamma; gamma at most 30)
 //   d8, d12, d16, d20  `campaign design` from nothing: 8 maximin postures, then rounds of 4
 //        designed around what was measured
 // Every campaign is simulated on the cell (cellsim), processed as `campaign process` does and
@@ -13,7 +15,7 @@
 // candidate), gp, auto (optimize's default). The plan is the demo's (15 points, gamma -45..45 by
 // 5, Table 2's cut, default options: smoothed, 32 draws for a GP map, P(stable) >= 0.95).
 //   build/bench/redmill_regret_bench [--cell-model diagonal|oriented] [--threads N]
-//       [--only CAMPAIGN] [--detail CAMPAIGN]    (CAMPAIGN: 135, 45, 18, 18r, d = the design)
+//       [--only CAMPAIGN] [--detail CAMPAIGN]    (CAMPAIGN: 135, 45, 18, 18s, 18r, d = the design)
 // --detail prints, per point, the plan of the auto map against the truth.
 #include <cstdio>
 #include <cstdlib>
@@ -148,6 +150,15 @@ int main(int argc, char** argv) {
                                 cell, testing::grid_postures({0, 3, 6, 9, 12, 14}, {-40, 0, 40})),
                             "postures")),
              "18"));
+  for (int seed : {1, 2, 3}) {
+    if (!want("18s")) break;
+    const std::string name = "18s" + std::to_string(seed);
+    add(name, need(testing::simulate_campaign(
+                       cell, need(testing::requested_postures(
+                                      cell, testing::random_postures(seed, 18, 5, 3, true)),
+                                  "postures")),
+                   name));
+  }
   if (want("18r"))
     add("18r",
         need(testing::simulate_campaign(cell, need(testing::requested_postures(

@@ -237,9 +237,10 @@ inline std::vector<GridPosture> grid_postures(const std::vector<int>& points,
 }
 
 // `count` distinct postures of the 15 points x gamma -40..40 by 10 drawn from `seed`, redrawn
-// until they cover at least `min_points` points and `min_gammas` gamma values.
+// until they cover at least `min_points` points and `min_gammas` gamma values and, when
+// `span_gamma`, both ends of the grid (-40 and 40 deg) somewhere.
 inline std::vector<GridPosture> random_postures(std::uint64_t seed, int count, int min_points,
-                                                int min_gammas) {
+                                                int min_gammas, bool span_gamma = false) {
   cellsim::Rng rng(seed);
   for (;;) {
     std::vector<int> picked;
@@ -259,8 +260,10 @@ inline std::vector<GridPosture> random_postures(std::uint64_t seed, int count, i
         gammas.push_back(node % 9);
       }
     }
+    const bool spans = std::find(gammas.begin(), gammas.end(), 0) != gammas.end() &&
+                       std::find(gammas.begin(), gammas.end(), 8) != gammas.end();
     if (static_cast<int>(points.size()) >= min_points &&
-        static_cast<int>(gammas.size()) >= min_gammas) {
+        static_cast<int>(gammas.size()) >= min_gammas && (spans || !span_gamma)) {
       return out;
     }
   }
