@@ -65,8 +65,10 @@ inline cellsim::PaperCell cell_of(const Campaign& campaign) {
   return cell;
 }
 
-// The demo's path (the bundled `redmill optimize` example): the 15 points of Table 1, tool axis
-// +z, each a slot fed along base x.
+// The 15 points of Table 1, tool axis +z, each a slot fed along base x (the bundled `redmill
+// optimize` example's path before it became the APT slots fed along +y_base; with that feed the
+// oriented cell's regret is not yet within bounds: docs/optimizer.md "Regret against the ground
+// truth").
 inline std::vector<planner::ClPoint> demo_path(const cellsim::PaperCell& cell) {
   std::vector<planner::ClPoint> path;
   for (const auto& point : cell.points) {
