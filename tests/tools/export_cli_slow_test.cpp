@@ -37,12 +37,16 @@ TEST(ExportDemo, BundledDemoExportsRapidAndKrl) {
     // and retract moves between slots, which the robot makes too.
     ASSERT_EQ(program->moves.size(), 30u);
     EXPECT_EQ(program->targets.size(), 30u);
-    EXPECT_EQ(program->joint_targets_deg.size(), 1u);  // the safe joint move to point 1
+    // At least the safe joint move to the path's start.
+    EXPECT_GE(program->joint_targets_deg.size(), 1u);
   }
-  // The feed of the bundled job: 3 teeth x 0.008 mm x 5000 rpm / 60 = 2 mm/s.
-  EXPECT_EQ(rapid.moves[1].speed, "v2_0");
+  // The ABB program moves to each of the 15 RAPID points by a joint move.
+  EXPECT_EQ(rapid.joint_targets_deg.size(), 15u);
+  // The feed of the bundled job (FEDRAT/120,MMPM): 2 mm/s on the cut into slot 1 (move 2, after
+  // the two RAPID moves of its approach).
+  EXPECT_EQ(rapid.moves[2].speed, "v2_0");
   EXPECT_DOUBLE_EQ(rapid.speeds_mm_per_s.at("v2_0"), 2.0);
-  EXPECT_DOUBLE_EQ(krl.moves[1].velocity_m_per_s, 0.002);
+  EXPECT_DOUBLE_EQ(krl.moves[2].velocity_m_per_s, 0.002);
   // The spindle bracket is the tool of both programs.
   EXPECT_NEAR(rapid.tool.position_mm.z(), krl.tool.position_mm.z(), 1e-6);
   EXPECT_GT(rapid.tool.position_mm.norm(), 100.0);
