@@ -111,7 +111,7 @@ class GaussianProcess {
   bool wrap_ = true;
   GpHyperparameters hyper_;
   double mean_ = 0.0, scale_ = 1.0;
-  double noise_variance_ = 0.0;  // sn^2 + min_noise_std^2, standardised units
+  double noise_variance_ = 0.0;                       // sn^2 + min_noise_std^2, standardised units
   Eigen::Matrix<double, Eigen::Dynamic, kJoints> x_;  // inputs (chord embedding handled in k)
   std::array<double, kJoints> inv_length_{};
   Eigen::VectorXd alpha_;     // K^-1 (y - mu) / s

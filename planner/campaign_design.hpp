@@ -54,7 +54,7 @@ struct CampaignDesignOptions {
 enum class DesignMethod { kMaximin, kVariance };
 const char* to_string(DesignMethod method);  // "maximin", "variance"
 
-inline constexpr double kRhoBand = 0.1;            // |rho - 1| of a stability decision node
+inline constexpr double kRhoBand = 0.1;           // |rho - 1| of a stability decision node
 inline constexpr double kSensitivityStep = 0.01;  // in a GP's target (log units for log targets)
 
 // The summed posterior sd of the plan's decision (variance design, see above).
