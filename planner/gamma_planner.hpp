@@ -150,7 +150,7 @@ struct GammaSearchOptions {
   // this is outside the sampled box: the map extrapolates there, and its draws, centred on that
   // extrapolation, cannot vouch for stability, so its stability probability is capped at
   // kOutsideBoxStabilityProbability (>= 0).
-  double sample_box_margin_rad = deg_to_rad(0.1);
+  double sample_box_margin_rad = deg_to_rad(360.0);  // off by default (no node is that far out)
   static constexpr double kOutsideBoxStabilityProbability = 0.25;
   // Uncertainty to the decision (PlannerInputs::mode_draws, planner/node_uncertainty.hpp): joint
   // posterior draws of the modes per node (0 = off; else >= 2, at most kMaxUncertaintyDraws).

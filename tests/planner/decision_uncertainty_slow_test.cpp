@@ -76,7 +76,8 @@ PlannerInputs map_inputs(const Cell& c, int draws) {
 GammaSearchOptions flag_options(int threads) {
   GammaSearchOptions options;
   options.threads = threads;
-  options.extrapolation = Extrapolation::kFlag;  // every node evaluated
+  options.extrapolation = Extrapolation::kFlag;     // every node evaluated
+  options.sample_box_margin_rad = deg_to_rad(0.1);  // cap every node beyond the sampled box
   return options;
 }
 

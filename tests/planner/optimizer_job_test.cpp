@@ -180,7 +180,7 @@ TEST(OptimizerJob, UncertaintyKeysAreReadAndCheckedNamingFileKeyAndValue) {
   auto margin = parse(replaced(t, "threads = 3", "threads = 3\nsample_box_margin_deg = 3"));
   ASSERT_TRUE(margin) << margin.error().message;
   EXPECT_NEAR(margin->options.sample_box_margin_rad, deg_to_rad(3.0), 1e-15);
-  EXPECT_NEAR(defaults->options.sample_box_margin_rad, deg_to_rad(0.1), 1e-15);
+  EXPECT_NEAR(defaults->options.sample_box_margin_rad, deg_to_rad(360.0), 1e-15);
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nobjective_quantile = 0.2")),
             "job.toml: gamma.objective_quantile = 0.2: must be 0 (the mean) or in [0.5, 1)");
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nuncertainty_draws = 1")),
