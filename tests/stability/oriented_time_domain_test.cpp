@@ -192,7 +192,13 @@ TEST(OrientedTimeDomain, SettledMotionIsTheCoupledForcedResponse) {
   axes.modes.y = {job.modes.oriented[1].mode};
   auto diagonal = forced_response(axes);
   ASSERT_TRUE(diagonal);
-  EXPECT_GT(largest(diagonal->displacement_m - ss->displacement_m), 0.05 * scale);
+  // Compared at the simulation's times: the two steady states may hold different sample counts.
+  double apart = 0.0;
+  for (int i = last - options.steps_per_tooth_period; i <= last; ++i) {
+    const double t = i * run.step_s;
+    apart = std::max(apart, (diagonal->displacement_at(t) - ss->displacement_at(t)).norm());
+  }
+  EXPECT_GT(apart, 0.05 * scale);
 }
 
 // A mode whose shape lies along the tool axis is left out (the cut cannot excite it); with no

@@ -263,7 +263,8 @@ TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
   const ProgramRun validate = run_redmill(tmp_.path(), {"map", "validate", "--map", "map.h5"});
   ASSERT_EQ(validate.exit_code, 0) << validate.err;
   expect_json_documented("redmill map validate", "result JSON", validate.out);
-  for (const auto& e : json::parse(validate.out)["errors"]) {
+  const json validated = json::parse(validate.out);  // kept alive for the loop
+  for (const auto& e : validated.at("errors")) {
     EXPECT_EQ(e["direction"], "oriented");
     const std::string label = e["mode_label"];
     EXPECT_EQ(label.rfind("mode " + std::to_string(e["mode"].get<int>()) + " (", 0), 0u) << label;
@@ -271,7 +272,7 @@ TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
     ASSERT_EQ(e["shape"].size(), 3u);
     const double norm = std::hypot(e["shape"][0].get<double>(), e["shape"][1].get<double>(),
                                    e["shape"][2].get<double>());
-    EXPECT_NEAR(norm, 1.0, 1e-12);
+    EXPECT_NEAR(norm, 1.0, 1e-9);  // unit shapes, written with 10 significant digits
   }
 }
 
