@@ -20,25 +20,39 @@ constexpr KeyType kTable = KeyType::kTable;
 constexpr KeyType kTables = KeyType::kTableList;
 
 TableSpec mode_table(const std::string& direction) {
-  return {"modes." + direction,
-          "one tool-tip mode in " + direction + (direction == "x" ? " (feed)" : " (normal)") +
-              "; several [[modes." + direction + "]] entries add up",
-          {K("f_hz", kReal, "Hz").required().positive().doc("natural frequency"),
-           K("zeta", kReal)
-               .required()
-               .above(0.0)
-               .below(1.0)
-               .slip(-1e300, 1.0, "a ratio, not a percentage: 4 % is 0.04")
-               .doc("damping ratio"),
-           K("stiffness_n_per_m", kReal, "N/m")
-               .fallback("required unless modal_mass_kg")
-               .positive()
-               .slip(1e3, 1e13, "did you mean N/um? 5 N/um is 5e6 N/m")
-               .doc("modal stiffness k = m w^2"),
-           K("modal_mass_kg", kReal, "kg")
-               .fallback("required unless stiffness_n_per_m")
-               .positive()
-               .doc("modal mass (instead of the stiffness)")}};
+  const bool oriented = direction == "oriented";
+  TableSpec table{
+      "modes." + direction,
+      oriented
+          ? std::string("one tool-tip mode along its own shape in the milling frame; several "
+                        "[[modes.oriented]] entries add up")
+          : "one tool-tip mode in " + direction + (direction == "x" ? " (feed)" : " (normal)") +
+                "; several [[modes." + direction + "]] entries add up",
+      {K("f_hz", kReal, "Hz").required().positive().doc("natural frequency"),
+       K("zeta", kReal)
+           .required()
+           .above(0.0)
+           .below(1.0)
+           .slip(-1e300, 1.0, "a ratio, not a percentage: 4 % is 0.04")
+           .doc("damping ratio"),
+       K("stiffness_n_per_m", kReal, "N/m")
+           .fallback("required unless modal_mass_kg")
+           .positive()
+           .slip(1e3, 1e13, "did you mean N/um? 5 N/um is 5e6 N/m")
+           .doc("modal stiffness k = m w^2"),
+       K("modal_mass_kg", kReal, "kg")
+           .fallback("required unless stiffness_n_per_m")
+           .positive()
+           .doc("modal mass (instead of the stiffness)")}};
+  if (oriented) {
+    table.keys[2].doc = "modal stiffness along the shape (k / u_x^2 is the x driving point's)";
+    table.keys.push_back(K("shape", kList)
+                             .required()
+                             .items(2, 3)
+                             .doc("shape vector [x, y] or [x, y, z] in the milling frame (x "
+                                  "feed, y normal, z tool axis); scaled to unit length"));
+  }
+  return table;
 }
 
 FileSchema make_schema() {
@@ -115,9 +129,12 @@ FileSchema make_schema() {
       {"modes",
        "the tool-tip modes per direction (a direction without modes is rigid)",
        {K("x", kTables).doc("[[modes.x]] entries: modes in the feed direction"),
-        K("y", kTables).doc("[[modes.y]] entries: modes in the normal direction")}},
+        K("y", kTables).doc("[[modes.y]] entries: modes in the normal direction"),
+        K("oriented", kTables)
+            .doc("[[modes.oriented]] entries: modes with a shape vector (coupled x and y)")}},
       mode_table("x"),
       mode_table("y"),
+      mode_table("oriented"),
       {"lobes",
        "the sweep of `redmill lobes` (and the optimizer's lobe plot)",
        {K("rpm_min", kReal, "rpm")
@@ -377,10 +394,11 @@ Expected<void> read_modes(const TomlTable& root, const JobReadOptions& options, 
     modes_file = **path;
     return {};
   }
-  for (const char* direction : {"x", "y"}) {
+  for (const char* direction : {"x", "y", "oriented"}) {
     const std::string name = std::string("modes.") + direction;
     auto entries = table->tables(direction, spec(name.c_str()));
     if (!entries) return tl::unexpected(entries.error());
+    const bool oriented = direction[0] == 'o';
     auto& modes = direction[0] == 'x' ? job.modes.x : job.modes.y;
     for (const auto& entry : *entries) {
       if (auto ok = entry.check_keys(); !ok) return ok;
@@ -405,13 +423,30 @@ Expected<void> read_modes(const TomlTable& root, const JobReadOptions& options, 
       mode.damping_ratio = **zeta;
       mode.stiffness_n_per_m = stiffness->value_or(0.0);
       mode.modal_mass_kg = mass->value_or(0.0);
-      modes.push_back(mode);
+      if (!oriented) {
+        modes.push_back(mode);
+        continue;
+      }
+      auto shape = entry.reals("shape");
+      if (!shape) return tl::unexpected(shape.error());
+      ShapedMode shaped;
+      shaped.mode = mode;
+      shaped.shape = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < (*shape)->size(); ++i) shaped.shape[i] = (**shape)[i];
+      // A shape along the tool axis alone cannot chatter in the cutting plane: the library
+      // would leave it out; a mode the user wrote is refused instead of dropped unseen.
+      if (shaped.shape.head<2>().norm() == 0.0) {
+        return tl::unexpected(entry.error(
+            "shape", "has no component in the cutting plane (x, y): the mode cannot chatter"));
+      }
+      job.modes.oriented.push_back(shaped);
     }
   }
-  const bool none = job.modes.x.empty() && job.modes.y.empty();
+  const bool none = job.modes.empty();
   if (table->present() && none) {
-    return tl::unexpected(
-        root.error("modes", "no [[modes.x]] or [[modes.y]] entry (the tool would be rigid)"));
+    return tl::unexpected(root.error(
+        "modes",
+        "no [[modes.x]], [[modes.y]] or [[modes.oriented]] entry (the tool would be rigid)"));
   }
   if (none && options.modes == ModesPolicy::kRequired) {
     return fail(root.source() +

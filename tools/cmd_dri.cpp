@@ -3,8 +3,8 @@
 // dynamic response index, with the spectral radius of the semi-discretization map.
 //
 // The job's [dri] and [runout] tables (stability/job_file.hpp) set the options; the flags below
-// override them. The tool-tip FRFs may come from FRF.csv files (--frf-x, --frf-y) instead of the
-// modes.
+// override them. The tool-tip FRFs may come from FRF.csv files (--frf-x, --frf-y, and the cross
+// FRFs --frf-xy, --frf-yx) instead of the modes.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -49,8 +49,7 @@ struct DriArgs {
   std::string plot;
   std::string definition;
   int revolutions = 0;
-  std::string frf_x;
-  std::string frf_y;
+  ToolTipFrfPaths frfs;
   std::string runout_um;
   bool runout_given = false;  // --runout-um "" is a list of no values, not "not given"
   double eccentricity_um = std::nan("");
@@ -105,7 +104,7 @@ nlohmann::json wall_json(bool machined, const stability::Roughness& r, double sl
 void run(const DriArgs& a) {
   if (!a.plot.empty()) check_plot_path("--plot", a.plot);
   stability::JobReadOptions read_options;
-  read_options.modes = stability::ModesPolicy::kOptional;  // --frf-x / --frf-y may replace them
+  read_options.modes = stability::ModesPolicy::kOptional;  // --frf-x ... may replace them
   auto job = stability::read_job_file(a.job, read_options);
   if (!job) throw CommandError(job.error().message);
   stability::DynamicResponseOptions options = job->response;
@@ -147,13 +146,14 @@ void run(const DriArgs& a) {
 
   stability::DynamicResponseWorkspace workspace;
   Expected<stability::DynamicResponseSummary> summary;
-  const bool sampled = !a.frf_x.empty() || !a.frf_y.empty();
-  if (!sampled && job->job.modes.x.empty() && job->job.modes.y.empty()) {
+  const bool sampled = a.frfs.any();
+  if (!sampled && job->job.modes.empty()) {
     throw CommandError(a.job +
-                       ": modes: missing (give [[modes.x]] / [[modes.y]], or --frf-x / --frf-y)");
+                       ": modes: missing (give [[modes.x]] / [[modes.y]] / [[modes.oriented]], "
+                       "or --frf-x / --frf-y)");
   }
   ToolTipFrfs frfs;
-  if (sampled) frfs = read_tool_tip_frfs(a.frf_x, a.frf_y);
+  if (sampled) frfs = read_tool_tip_frfs(a.frfs);
   const auto progress = terminal_progress_bar("dri");
   const double revolutions = options.surface.revolutions;
   with_heartbeat(progress, fmt::format("forced response and walls, {} revolutions", revolutions),
@@ -168,7 +168,7 @@ void run(const DriArgs& a) {
   nlohmann::json stability_json = nullptr;
   double spectral_radius = std::nan("");
   bool stable = false;
-  if (!job->job.modes.x.empty() || !job->job.modes.y.empty()) {
+  if (!job->job.modes.empty()) {
     const SdmSolveSize size = sdm_solve_size(job->job, job->sdm);
     auto result = with_heartbeat(progress, size.description, size.estimated_s,
                                  [&] { return stability::sdm_stability(job->job, job->sdm); });
@@ -257,10 +257,14 @@ void setup(CLI::App& root) {
   cmd->add_option("--dri-definition", a->definition,
                   "Index the `dri` key reports: peak-to-valley (default) or literal");
   cmd->add_option("--revolutions", a->revolutions, "Spindle revolutions of feed in the profile");
-  cmd->add_option("--frf-x", a->frf_x,
+  cmd->add_option("--frf-x", a->frfs.x,
                   "Tool-tip FRF in x, FRF CSV or UFF 58 (instead of the modes; a stated "
                   "mobility or accelerance is converted to receptance)");
-  cmd->add_option("--frf-y", a->frf_y, "Tool-tip FRF in y, FRF CSV or UFF 58");
+  cmd->add_option("--frf-y", a->frfs.y, "Tool-tip FRF in y, FRF CSV or UFF 58");
+  cmd->add_option("--frf-xy", a->frfs.xy,
+                  "Cross FRF, x response to a y force (needs --frf-x and --frf-y, their grid)");
+  cmd->add_option("--frf-yx", a->frfs.yx,
+                  "Cross FRF, y response to an x force (alone it stands for both, reciprocity)");
   cmd->add_option("--runout-um", a->runout_um, "Per-tooth radius offsets, e.g. 0,2.5,-1");
   cmd->add_option("--eccentricity-um", a->eccentricity_um, "Tool-axis offset (runout)")
       ->check(kFinite);

@@ -34,7 +34,8 @@ std::string csv(const stability::LobeResult& result) {
   return text;
 }
 
-// LOBES.csv of `--frf-x/--frf-y`: the zero-order solution alone (no modal model, no SDM).
+// LOBES.csv of `--frf-x/--frf-y` (and the cross FRFs): the zero-order solution alone (no modal
+// model, no SDM).
 std::string zero_order_csv(const stability::LobeResult& result) {
   std::string text = "spindle_rpm,zero_order_depth_mm,zero_order_chatter_hz,unstable_found\n";
   for (const auto& p : result.points) {
@@ -52,23 +53,26 @@ void setup(CLI::App& root) {
   auto out = std::make_shared<std::string>();
   auto plot_path = std::make_shared<std::string>();
   auto threads = std::make_shared<int>(-1);
-  auto frf_x = std::make_shared<std::string>();
-  auto frf_y = std::make_shared<std::string>();
+  auto frfs = std::make_shared<ToolTipFrfPaths>();
   auto allow_large = std::make_shared<bool>(false);
   cmd->add_option("--job", *job_path, "Stability job (TOML, docs/interface.md \"Job files\")")
       ->required();
   cmd->add_option("--out", *out, "Lobe table (CSV)")->required();
   cmd->add_option("--plot", *plot_path, "Also draw the lobes (.svg or .png, needs gnuplot)");
   cmd->add_option("--threads", *threads, "Worker threads (default: [lobes] threads, 0 = all)");
-  cmd->add_option("--frf-x", *frf_x,
+  cmd->add_option("--frf-x", frfs->x,
                   "Measured tool-tip FRF in x (FRF CSV or UFF 58): zero-order lobes from the "
                   "FRFs instead of the job's modes");
-  cmd->add_option("--frf-y", *frf_y, "Measured tool-tip FRF in y (FRF CSV or UFF 58)");
+  cmd->add_option("--frf-y", frfs->y, "Measured tool-tip FRF in y (FRF CSV or UFF 58)");
+  cmd->add_option("--frf-xy", frfs->xy,
+                  "Measured cross FRF, x response to a y force (needs --frf-x and --frf-y)");
+  cmd->add_option("--frf-yx", frfs->yx,
+                  "Measured cross FRF, y response to an x force (alone it stands for both)");
 
   add_allow_large_flag(cmd, *allow_large);
-  cmd->callback([job_path, out, plot_path, threads, frf_x, frf_y, allow_large] {
+  cmd->callback([job_path, out, plot_path, threads, frfs, allow_large] {
     if (!plot_path->empty()) check_plot_path("--plot", *plot_path);
-    const bool sampled = !frf_x->empty() || !frf_y->empty();
+    const bool sampled = frfs->any();
     stability::JobReadOptions read_options;
     read_options.require_operating_point = false;
     if (sampled) read_options.modes = stability::ModesPolicy::kOptional;
@@ -100,8 +104,8 @@ void setup(CLI::App& root) {
       if (!plot_path->empty()) {
         throw CommandError("--plot: not drawn for --frf-x/--frf-y lobes (plot LOBES.csv)");
       }
-      const ToolTipFrfs frfs = read_tool_tip_frfs(*frf_x, *frf_y);
-      auto result = stability::zero_order_lobes(job->job, options, frfs.frf);
+      const ToolTipFrfs sampled_frfs = read_tool_tip_frfs(*frfs);
+      auto result = stability::zero_order_lobes(job->job, options, sampled_frfs.frf);
       if (!result) throw CommandError(*job_path + ": " + result.error().message);
       if (auto ok = write_text_atomically(*out, zero_order_csv(*result)); !ok) {
         throw CommandError(ok.error().message);

@@ -230,6 +230,12 @@ f_hz = 700.0
 zeta = 0.02
 modal_mass_kg = 1.5
 
+[[modes.oriented]]
+f_hz = 800.0
+zeta = 0.025
+stiffness_n_per_m = 3.0e7
+shape = [3.0, 4.0]
+
 [lobes]
 rpm_min = 3000
 rpm_max = 9000
@@ -264,6 +270,44 @@ eccentricity_um = 3.0
 phase_deg = 90.0
 )";
 
+TEST(JobFileReader, ReadsOrientedModesAndRefusesAShapeOutOfTheCuttingPlane) {
+  const std::string cut = R"(
+[tool]
+teeth = 2
+diameter_mm = 10.0
+[material]
+kt_n_per_mm2 = 2000
+kr_n_per_mm2 = 600
+[cut]
+milling = "down"
+radial_immersion = 0.5
+spindle_rpm = 8000
+axial_depth_mm = 1.0
+)";
+  const auto with_shape = [&](const std::string& shape) {
+    return cut +
+           "[[modes.oriented]]\nf_hz = 500\nzeta = 0.02\nmodal_mass_kg = 2.0\nshape = " + shape +
+           "\n";
+  };
+  auto tilted = parse_job_file(with_shape("[1.0, -1.0, 1.0]"), "job.toml");
+  ASSERT_TRUE(tilted) << tilted.error().message;
+  const auto& m = tilted->job.modes.oriented.at(0);
+  EXPECT_NEAR((m.shape - Eigen::Vector3d(1.0, -1.0, 1.0) / std::sqrt(3.0)).norm(), 0.0, 1e-15);
+  // The stiffness follows from the mass: k = m w^2.
+  EXPECT_NEAR(m.mode.stiffness_n_per_m / (2.0 * std::pow(2 * std::numbers::pi * 500, 2)), 1.0,
+              1e-12);
+  EXPECT_TRUE(tilted->job.modes.x.empty() && tilted->job.modes.y.empty());
+  for (const auto& [shape, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"[0.0, 0.0, 1.0]", "job.toml: modes.oriented[0].shape = (array): has no component"},
+           {"[0, 0]", "modes.oriented[0].shape"},
+           {"[1, 0, 0, 0]", "modes.oriented[0].shape"},
+           {"[1]", "modes.oriented[0].shape"}}) {
+    auto bad = parse_job_file(with_shape(shape), "job.toml");
+    ASSERT_FALSE(bad) << shape;
+    EXPECT_NE(bad.error().message.find(expected), std::string::npos) << bad.error().message;
+  }
+}
+
 TEST(JobFileReader, ReadsEveryKeyOfTheSchema) {
   auto file = parse_job_file(kEveryKey, "job.toml");
   ASSERT_TRUE(file) << file.error().message;
@@ -285,6 +329,12 @@ TEST(JobFileReader, ReadsEveryKeyOfTheSchema) {
   EXPECT_DOUBLE_EQ(j.modes.x[0].damping_ratio, 0.03);
   EXPECT_DOUBLE_EQ(j.modes.x[0].stiffness_n_per_m, 2e7);
   EXPECT_DOUBLE_EQ(j.modes.y[0].modal_mass_kg, 1.5);
+  ASSERT_EQ(j.modes.oriented.size(), 1u);
+  EXPECT_DOUBLE_EQ(j.modes.oriented[0].mode.natural_frequency_hz, 800.0);
+  EXPECT_DOUBLE_EQ(j.modes.oriented[0].mode.damping_ratio, 0.025);
+  EXPECT_DOUBLE_EQ(j.modes.oriented[0].mode.stiffness_n_per_m, 3e7);
+  // Scaled to unit length, z = 0 when the list has two numbers.
+  EXPECT_NEAR((j.modes.oriented[0].shape - Eigen::Vector3d(0.6, 0.8, 0.0)).norm(), 0.0, 1e-15);
   const auto& lo = file->lobes;
   EXPECT_DOUBLE_EQ(lo.rpm_min, 3000.0);
   EXPECT_DOUBLE_EQ(lo.rpm_max, 9000.0);
@@ -318,9 +368,9 @@ TEST(JobFileReader, ReadsEveryKeyOfTheSchema) {
 
   // The example sets every key the schema declares (except the alternatives of
   // ConvertsTheAlternativeKeys): a key added to the schema must be added here, and read.
-  const std::vector<std::string> alternatives = {"cut.radial_depth_mm", "cut.feed_mm_per_min",
-                                                 "modes.x.modal_mass_kg",
-                                                 "modes.y.stiffness_n_per_m"};
+  const std::vector<std::string> alternatives = {
+      "cut.radial_depth_mm", "cut.feed_mm_per_min", "modes.x.modal_mass_kg",
+      "modes.y.stiffness_n_per_m", "modes.oriented.modal_mass_kg"};
   for (const auto& table : job_schema().tables) {
     if (table.name.empty() || table.name == "modes") continue;
     for (const auto& key : table.keys) {
@@ -383,7 +433,7 @@ TEST(JobFileReader, UnknownKeyListsTheValidKeysOfItsTable) {
                                   "]: " + table.key_list() + ")");
   }
   EXPECT_EQ(error_of(replaced(kEveryKey, "[[modes.x]]", "[[modes.z]]")),
-            "job.toml: modes.z = (array): unknown key (valid keys of [modes]: x, y)");
+            "job.toml: modes.z = (array): unknown key (valid keys of [modes]: x, y, oriented)");
 }
 
 // Every number with a finite bound: a value just past it is refused, naming file, key and value.
@@ -419,7 +469,11 @@ TEST(JobFileReader, RangeErrorsNameFileKeyAndValue) {
           job = replaced(text, header + "\n", header + "\n" + key.name + " = " + literal + "\n");
           if (key.name == "radial_depth_mm") job = replaced(job, "radial_immersion = 0.25\n", "");
           if (key.name == "feed_mm_per_min") job = replaced(job, "feed_per_tooth_mm = 0.05\n", "");
-          if (key.name == "modal_mass_kg") job = replaced(job, "stiffness_n_per_m = 2.0e7\n", "");
+          const bool oriented = table.name == "modes.oriented";
+          if (key.name == "modal_mass_kg") {
+            job = replaced(
+                job, oriented ? "stiffness_n_per_m = 3.0e7\n" : "stiffness_n_per_m = 2.0e7\n", "");
+          }
           if (key.name == "stiffness_n_per_m") job = replaced(job, "modal_mass_kg = 1.5\n", "");
         }
         const std::string where =
@@ -457,10 +511,15 @@ TEST(JobFileReader, UnitSlipsGetAHint) {
 }
 
 TEST(JobFileReader, ModesPolicy) {
-  const std::string no_modes =
+  const std::string no_xy_modes =
       replaced(replaced(kEveryKey,
                         "[[modes.x]]\nf_hz = 600.0\nzeta = 0.03\nstiffness_n_per_m = 2.0e7\n", ""),
                "[[modes.y]]\nf_hz = 700.0\nzeta = 0.02\nmodal_mass_kg = 1.5\n", "");
+  const std::string no_modes = replaced(
+      no_xy_modes,
+      "[[modes.oriented]]\nf_hz = 800.0\nzeta = 0.025\nstiffness_n_per_m = 3.0e7\nshape = [3.0, "
+      "4.0]\n",
+      "");
   JobReadOptions options;
   options.modes = ModesPolicy::kRequired;
   EXPECT_EQ(error_of(no_modes, options).rfind("job.toml: modes: missing", 0), 0u);
