@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -16,7 +17,8 @@ std::string g(double v, const char* format = "%g") {
 }
 
 struct Match {
-  std::vector<int> permutation;  // sample mode pi[r] is reference mode r
+  // Sample mode pi[r] is reference mode r; -1: the sample has no mode for reference r (a hole).
+  std::vector<int> permutation;
   double score = -std::numeric_limits<double>::infinity();
   double second = -std::numeric_limits<double>::infinity();
   double worst_mac = 1.0;
@@ -28,8 +30,18 @@ double pair_score(const ShapedMode& reference, const ShapedMode& candidate) {
              std::log(candidate.mode.natural_frequency_hz / reference.mode.natural_frequency_hz));
 }
 
-// Exhaustive over permutations for up to 7 modes, greedy by score beyond.
-Match best_match(const std::vector<ShapedMode>& reference, const std::vector<ShapedMode>& set) {
+void keep(Match& match, double score, const std::vector<int>& pi) {
+  if (score > match.score) {
+    match.second = match.score;
+    match.score = score;
+    match.permutation = pi;
+  } else if (score > match.second) {
+    match.second = score;
+  }
+}
+
+// Equal counts: exhaustive over permutations for up to 7 modes, greedy by score beyond.
+Match square_match(const std::vector<ShapedMode>& reference, const std::vector<ShapedMode>& set) {
   const int n = static_cast<int>(reference.size());
   Match match;
   std::vector<int> pi(static_cast<std::size_t>(n));
@@ -38,13 +50,7 @@ Match best_match(const std::vector<ShapedMode>& reference, const std::vector<Sha
     do {
       double score = 0.0;
       for (int r = 0; r < n; ++r) score += pair_score(reference[r], set[pi[r]]);
-      if (score > match.score) {
-        match.second = match.score;
-        match.score = score;
-        match.permutation = pi;
-      } else if (score > match.second) {
-        match.second = score;
-      }
+      keep(match, score, pi);
     } while (std::next_permutation(pi.begin(), pi.end()));
   } else {
     std::vector<bool> used(static_cast<std::size_t>(n), false);
@@ -70,9 +76,72 @@ Match best_match(const std::vector<ShapedMode>& reference, const std::vector<Sha
       match.second = std::max(match.second, match.score - best_score + next);
     }
   }
-  for (int r = 0; r < n; ++r) {
-    match.worst_mac =
-        std::min(match.worst_mac, real_mac(reference[r].shape, set[match.permutation[r]].shape));
+  return match;
+}
+
+// Fewer modes than slots: each mode to a distinct slot, the largest total score; the slots left
+// are holes. Exhaustive over the injective assignments for up to 9 slots, greedy (best pair
+// first) beyond.
+Match partial_match(const std::vector<ShapedMode>& reference, const std::vector<ShapedMode>& set) {
+  const int slots = static_cast<int>(reference.size());
+  const int modes = static_cast<int>(set.size());
+  Match match;
+  std::vector<int> pi(static_cast<std::size_t>(slots), -1);
+  std::vector<int> slot_of(static_cast<std::size_t>(modes), -1);
+  std::vector<bool> used(static_cast<std::size_t>(slots), false);
+  const auto record = [&](double score) {
+    std::fill(pi.begin(), pi.end(), -1);
+    for (int c = 0; c < modes; ++c) pi[slot_of[c]] = c;
+    keep(match, score, pi);
+  };
+  if (slots <= 9) {
+    const std::function<void(int, double)> visit = [&](int c, double score) {
+      if (c == modes) {
+        record(score);
+        return;
+      }
+      for (int r = 0; r < slots; ++r) {
+        if (used[r]) continue;
+        used[r] = true;
+        slot_of[c] = r;
+        visit(c + 1, score + pair_score(reference[r], set[c]));
+        used[r] = false;
+      }
+    };
+    visit(0, 0.0);
+    return match;
+  }
+  std::vector<bool> placed(static_cast<std::size_t>(modes), false);
+  double total = 0.0;
+  for (int k = 0; k < modes; ++k) {
+    int best_c = -1, best_r = -1;
+    double best = -std::numeric_limits<double>::infinity();
+    for (int c = 0; c < modes; ++c) {
+      for (int r = 0; !placed[c] && r < slots; ++r) {
+        if (!used[r] && pair_score(reference[r], set[c]) > best) {
+          best = pair_score(reference[r], set[c]);
+          best_c = c;
+          best_r = r;
+        }
+      }
+    }
+    placed[best_c] = true;
+    used[best_r] = true;
+    slot_of[best_c] = best_r;
+    total += best;
+  }
+  record(total);
+  return match;
+}
+
+Match best_match(const std::vector<ShapedMode>& reference, const std::vector<ShapedMode>& set) {
+  Match match =
+      reference.size() == set.size() ? square_match(reference, set) : partial_match(reference, set);
+  for (std::size_t r = 0; r < reference.size(); ++r) {
+    const int c = match.permutation[r];
+    if (c >= 0) {
+      match.worst_mac = std::min(match.worst_mac, real_mac(reference[r].shape, set[c].shape));
+    }
   }
   return match;
 }
@@ -86,6 +155,13 @@ double real_mac(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return ab * ab / (aa * bb);
 }
 
+bool TrackedModes::complete() const {
+  for (const auto& mask : present) {
+    if (std::find(mask.begin(), mask.end(), false) != mask.end()) return false;
+  }
+  return true;
+}
+
 Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
                                    const std::vector<std::vector<ShapedMode>>& sets,
                                    const std::vector<std::string>& names,
@@ -94,12 +170,9 @@ Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
   if (q.size() != n || names.size() != n) return fail("mode tracking: inconsistent inputs");
   TrackedModes result;
   if (n == 0) return result;
+  std::size_t first = 0;
   for (std::size_t s = 0; s < n; ++s) {
-    if (sets[s].size() != sets[0].size()) {
-      return fail("mode tracking: " + names[s] + ": " + std::to_string(sets[s].size()) +
-                  " oriented modes, " + names[0] + " has " + std::to_string(sets[0].size()) +
-                  " (every posture needs the same count)");
-    }
+    if (sets[s].size() > sets[first].size()) first = s;
     for (std::size_t r = 0; r < sets[s].size(); ++r) {
       const auto& m = sets[s][r];
       if (!m.shape.allFinite() || !(m.shape.norm() > 0.0) || !(m.mode.natural_frequency_hz > 0.0)) {
@@ -111,20 +184,26 @@ Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
     }
   }
   result.sets.resize(n);
+  result.present.resize(n);
   result.matched_to.assign(n, -1);
-  result.sets[0] = sets[0];
-  for (auto& m : result.sets[0]) m.shape.normalize();
-  // Prim's minimum spanning tree from sample 0.
+  result.sets[first] = sets[first];
+  for (auto& m : result.sets[first]) m.shape.normalize();
+  result.present[first].assign(sets[first].size(), true);
+  // The first sample has the most modes, so every later one fits into its slots.
+  const std::size_t slots = sets[first].size();
+  // Prim's minimum spanning tree from the first fullest sample.
   std::vector<bool> done(n, false);
+  std::vector<std::size_t> visited_order = {first};
   std::vector<double> distance(n, std::numeric_limits<double>::infinity());
   std::vector<int> parent(n, -1);
-  done[0] = true;
-  for (std::size_t s = 1; s < n; ++s) {
-    distance[s] = joint_distance(q[s], q[0], options.metric);
-    parent[s] = 0;
+  done[first] = true;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (s == first) continue;
+    distance[s] = joint_distance(q[s], q[first], options.metric);
+    parent[s] = static_cast<int>(first);
   }
   for (std::size_t visited = 1; visited < n; ++visited) {
-    std::size_t next = 0;
+    std::size_t next = n;
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t s = 0; s < n; ++s) {
       if (!done[s] && distance[s] < nearest) {
@@ -132,19 +211,46 @@ Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
         next = s;
       }
     }
-    if (next == 0) {  // only non-finite distances are left
+    if (next == n) {  // only non-finite distances are left
       for (std::size_t s = 0; s < n; ++s) {
         if (!done[s]) next = s;
       }
     }
     const auto p = static_cast<std::size_t>(parent[next]);
-    const Match match = best_match(result.sets[p], sets[next]);
+    // Each slot as the nearest tracked sample that has it sees it (the spanning-tree parent, the
+    // nearest tracked sample, unless it has a hole there).
+    std::vector<ShapedMode> reference(slots);
+    {
+      std::vector<double> to_done(n, std::numeric_limits<double>::infinity());
+      for (std::size_t d : visited_order)
+        to_done[d] = joint_distance(q[next], q[d], options.metric);
+      for (std::size_t r = 0; r < slots; ++r) {
+        std::size_t from = p;
+        if (!result.present[p][r]) {
+          double best = std::numeric_limits<double>::infinity();
+          for (std::size_t d : visited_order) {
+            if (result.present[d][r] && (to_done[d] < best || from == p)) {
+              best = to_done[d];
+              from = d;
+            }
+          }
+        }
+        reference[r] = result.sets[from][r];
+      }
+    }
+    const Match match = best_match(reference, sets[next]);
     auto& tracked = result.sets[next];
-    for (std::size_t r = 0; r < sets[next].size(); ++r) {
-      ShapedMode m = sets[next][static_cast<std::size_t>(match.permutation[r])];
+    auto& mask = result.present[next];
+    tracked.assign(slots, ShapedMode{Mode{}, Eigen::Vector3d::Zero()});
+    mask.assign(slots, false);
+    for (std::size_t r = 0; r < slots; ++r) {
+      const int c = match.permutation[r];
+      if (c < 0) continue;
+      ShapedMode m = sets[next][static_cast<std::size_t>(c)];
       m.shape.normalize();
-      if (m.shape.dot(result.sets[p][r].shape) < 0.0) m.shape = -m.shape;
-      tracked.push_back(m);
+      if (m.shape.dot(reference[r].shape) < 0.0) m.shape = -m.shape;
+      tracked[r] = m;
+      mask[r] = true;
     }
     result.matched_to[next] = static_cast<int>(p);
     result.worst_mac = std::min(result.worst_mac, match.worst_mac);
@@ -155,6 +261,7 @@ Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
           g(match.score - match.second, "%.3f") + " below the chosen one)");
     }
     done[next] = true;
+    visited_order.push_back(next);
     for (std::size_t s = 0; s < n; ++s) {
       if (done[s]) continue;
       const double d = joint_distance(q[s], q[next], options.metric);
@@ -163,6 +270,10 @@ Expected<TrackedModes> track_modes(const std::vector<JointVector>& q,
         parent[s] = static_cast<int>(next);
       }
     }
+  }
+  result.carriers.assign(slots, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t r = 0; r < slots; ++r) result.carriers[r] += result.present[s][r] ? 1 : 0;
   }
   return result;
 }

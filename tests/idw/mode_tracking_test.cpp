@@ -103,14 +103,63 @@ TEST(ModeTracking, ShapesTurningTooFastBetweenNeighboursAreReportedAmbiguous) {
   EXPECT_NEAR(tracked->worst_mac, 0.5, 1e-12);
 }
 
-TEST(ModeTracking, UnequalCountsAndZeroShapesAreNamed) {
+// Postures that lost a mode (a weak mode not identified, one outside the band) leave a hole in
+// that mode's slot; the fullest posture defines the slots even when it is not the first.
+TEST(ModeTracking, APostureThatLostAModeLeavesAHoleInItsSlot) {
+  std::mt19937 rng(11);
+  std::vector<JointVector> q;
+  std::vector<std::vector<ShapedMode>> sets;
+  std::vector<std::string> names;
+  const int n = 21;
+  // Which physical mode (0 = A, 1 = B, 2 = the z mode) each listed posture lost, -1 none.
+  std::vector<int> lost(n, -1);
+  lost[0] = 1;  // the first posture lacks B: the slots come from posture 1
+  lost[4] = 0;
+  lost[13] = 1;
+  lost[17] = 2;
+  lost[18] = 1;  // two neighbours in a row without B
+  for (int i = 0; i < n; ++i) {
+    const double t = static_cast<double>((i * 8) % n) / (n - 1);
+    // A or B lost at the crossing (t = 0.5, equal frequencies) is left to the shapes alone.
+    ASSERT_FALSE(std::abs(t - 0.5) < 1e-9 && (lost[i] == 0 || lost[i] == 1)) << i;
+    q.push_back(posture_at(t));
+    std::vector<ShapedMode> set = measured_at(t, rng);
+    if (lost[i] >= 0) {
+      const Truth w = truth_at(t);
+      const double f_lost = lost[i] == 0 ? w.f_a : lost[i] == 1 ? w.f_b : 900.0;
+      set.erase(std::find_if(set.begin(), set.end(), [&](const ShapedMode& m) {
+        return std::abs(m.mode.natural_frequency_hz - f_lost) < 1e-9;
+      }));
+    }
+    sets.push_back(set);
+    names.push_back("posture " + std::to_string(i));
+  }
+  auto tracked = track_modes(q, sets, names);
+  ASSERT_TRUE(tracked) << tracked.error().message;
+  EXPECT_TRUE(tracked->ambiguities.empty()) << tracked->ambiguities.front();
+  ASSERT_EQ(tracked->slots(), 3);
+  EXPECT_FALSE(tracked->complete());
+  EXPECT_EQ(tracked->matched_to[1], -1);  // posture 1 is the first of the fullest
+  // Posture 1 is at t = 8/20 = 0.4, below the crossing: its first mode is A.
+  EXPECT_EQ(tracked->carriers[0], n - 1);
+  EXPECT_EQ(tracked->carriers[1], n - 3);
+  EXPECT_EQ(tracked->carriers[2], n - 1);
+  for (int i = 0; i < n; ++i) {
+    const Truth w = truth_at(q[i][3]);
+    const double f[3] = {w.f_a, w.f_b, 900.0};
+    ASSERT_EQ(tracked->sets[i].size(), 3u);
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_EQ(tracked->present[i][r], lost[i] != r) << "posture " << i << ", slot " << r;
+      if (lost[i] == r) continue;
+      EXPECT_NEAR(tracked->sets[i][r].mode.natural_frequency_hz, f[r], 1e-9)
+          << "posture " << i << ", slot " << r;
+    }
+  }
+}
+
+TEST(ModeTracking, ZeroShapesAreNamed) {
   std::vector<JointVector> q = {posture_at(0.0), posture_at(0.1)};
   const ShapedMode m{mode_from_stiffness(300.0, 0.03, 1e7), Eigen::Vector3d::UnitX()};
-  auto unequal = track_modes(q, {{m, m}, {m}}, {"posture 0", "posture 1"});
-  ASSERT_FALSE(unequal);
-  EXPECT_NE(unequal.error().message.find("posture 1: 1 oriented modes, posture 0 has 2"),
-            std::string::npos)
-      << unequal.error().message;
   ShapedMode zero = m;
   zero.shape.setZero();
   auto zero_shape = track_modes(q, {{m}, {zero}}, {"posture 0", "posture 1"});
