@@ -82,7 +82,7 @@ Expected<void> check_data(const std::vector<JointVector>& x, const std::vector<d
 
 class NegativeLogPosterior final : public ceres::FirstOrderFunction {
  public:
-  NegativeLogPosterior(const std::vector<JointVector>& x, const Eigen::VectorXd& y,
+  NegativeLogPosterior(const std::vector<JointVector>& x, const Eigen::MatrixXd& y,
                        const GpOptions& options, const Theta& prior_mean)
       : x_(x), y_(y), options_(options), prior_mean_(prior_mean) {}
 
@@ -109,7 +109,7 @@ class NegativeLogPosterior final : public ceres::FirstOrderFunction {
 
  private:
   const std::vector<JointVector>& x_;
-  const Eigen::VectorXd& y_;
+  const Eigen::MatrixXd& y_;  // one column per output, all with the same hyperparameters
   GpOptions options_;
   Theta prior_mean_;
 };
@@ -144,7 +144,7 @@ Expected<void> GpOptions::validate() const {
   return {};
 }
 
-bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::VectorXd& y,
+bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::MatrixXd& y,
                                 GpKernel kernel, bool wrap_angles, double min_noise_std,
                                 const Theta& theta, double* value, Theta* gradient) {
   const int n = static_cast<int>(x.size());
@@ -180,13 +180,17 @@ bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::
   }
   Eigen::LLT<Eigen::MatrixXd> llt(k);
   if (llt.info() != Eigen::Success) return false;
-  const Eigen::VectorXd alpha = llt.solve(y);
+  // Outputs sharing K are independent given theta: their NLLs add.
+  const double outputs = static_cast<double>(y.cols());
+  const Eigen::MatrixXd alpha = llt.solve(y);
   const Eigen::MatrixXd l = llt.matrixL();
   const double log_det = 2.0 * l.diagonal().array().log().sum();
-  *value = 0.5 * y.dot(alpha) + 0.5 * log_det + 0.5 * n * std::log(kTwoPi);
+  *value = 0.5 * (y.array() * alpha.array()).sum() +
+           outputs * (0.5 * log_det + 0.5 * n * std::log(kTwoPi));
   if (!gradient) return std::isfinite(*value);
-  // dNLL/dtheta = 0.5 tr(W dK/dtheta), W = K^-1 - alpha alpha^T.
-  const Eigen::MatrixXd w = llt.solve(Eigen::MatrixXd::Identity(n, n)) - alpha * alpha.transpose();
+  // dNLL/dtheta = 0.5 tr(W dK/dtheta), W = c K^-1 - sum_c alpha_c alpha_c^T.
+  const Eigen::MatrixXd w =
+      outputs * llt.solve(Eigen::MatrixXd::Identity(n, n)) - alpha * alpha.transpose();
   for (int j = 0; j < kJoints; ++j) {
     // dK/dlog l_j = dk/dr2 * dr2/dlog l_j = dk/dr2 * (-2 c_j^2 / l_j^2)
     (*gradient)[j] = 0.5 * (w.array() * dk.array() * (-2.0) * c2[j].array()).sum();
@@ -198,12 +202,11 @@ bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::
   return std::isfinite(*value);
 }
 
-Expected<GaussianProcess> GaussianProcess::fit(const std::vector<JointVector>& x,
-                                               const std::vector<double>& y,
-                                               const GpOptions& options, GpFitSummary* summary) {
-  if (auto valid = options.validate(); !valid) return tl::unexpected(valid.error());
-  if (auto ok = check_data(x, y); !ok) return tl::unexpected(ok.error());
-  const Standardised data = standardise(y);
+namespace {
+
+// The hyperparameters maximising the posterior of standardised targets y (one column per output).
+Expected<Theta> fit_theta(const std::vector<JointVector>& x, const Eigen::MatrixXd& y,
+                          const GpOptions& options, GpFitSummary* summary) {
   const int n = static_cast<int>(x.size());
 
   // Initial length scales: the spread of each joint's feature over the samples.
@@ -237,7 +240,7 @@ Expected<GaussianProcess> GaussianProcess::fit(const std::vector<JointVector>& x
     Theta theta = prior_mean;
     const double scale = scales[run % 5];
     for (int j = 0; j < kJoints; ++j) theta[j] += std::log(scale);
-    ceres::GradientProblem problem(new NegativeLogPosterior(x, data.y, options, prior_mean));
+    ceres::GradientProblem problem(new NegativeLogPosterior(x, y, options, prior_mean));
     ceres::GradientProblemSolver::Summary result;
     ceres::Solve(solver, problem, theta.data(), &result);
     if (std::isfinite(result.final_cost) && result.final_cost < best_cost &&
@@ -255,11 +258,45 @@ Expected<GaussianProcess> GaussianProcess::fit(const std::vector<JointVector>& x
         "positive definite; duplicate postures with different values?)");
   }
   double nll = 0.0;
-  gp_negative_log_likelihood(x, data.y, options.kernel, options.wrap_angles, options.min_noise_std,
-                             best, &nll, nullptr);
+  gp_negative_log_likelihood(x, y, options.kernel, options.wrap_angles, options.min_noise_std, best,
+                             &nll, nullptr);
   report.negative_log_likelihood = nll;
   if (summary) *summary = report;
-  return condition(x, y, from_theta(best, options.min_noise_std), options);
+  return best;
+}
+
+}  // namespace
+
+Expected<GaussianProcess> GaussianProcess::fit(const std::vector<JointVector>& x,
+                                               const std::vector<double>& y,
+                                               const GpOptions& options, GpFitSummary* summary) {
+  if (auto valid = options.validate(); !valid) return tl::unexpected(valid.error());
+  if (auto ok = check_data(x, y); !ok) return tl::unexpected(ok.error());
+  const Standardised data = standardise(y);
+  REDMILL_TRY(theta, fit_theta(x, data.y, options, summary));
+  return condition(x, y, from_theta(theta, options.min_noise_std), options);
+}
+
+Expected<GpHyperparameters> GaussianProcess::fit_shared(
+    const std::vector<JointVector>& x, const std::vector<std::vector<double>>& outputs,
+    const GpOptions& options, GpFitSummary* summary) {
+  if (auto valid = options.validate(); !valid) return tl::unexpected(valid.error());
+  if (outputs.empty()) return fail("Gaussian process: a shared fit needs at least one output");
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd y(n, static_cast<Eigen::Index>(outputs.size()));
+  double pooled_variance = 0.0;
+  for (std::size_t c = 0; c < outputs.size(); ++c) {
+    if (auto ok = check_data(x, outputs[c]); !ok) return tl::unexpected(ok.error());
+    const Standardised own = standardise(outputs[c]);
+    // Centred on its own mean, in the output's units for now: the pooled scale divides below.
+    y.col(static_cast<Eigen::Index>(c)) = own.y * own.scale;
+    pooled_variance += y.col(static_cast<Eigen::Index>(c)).squaredNorm();
+  }
+  pooled_variance /= static_cast<double>(outputs.size()) * std::max(n - 1, 1);
+  const double pooled = std::sqrt(pooled_variance);
+  if (pooled > 0.0 && std::isfinite(pooled)) y /= pooled;
+  REDMILL_TRY(theta, fit_theta(x, y, options, summary));
+  return from_theta(theta, options.min_noise_std);
 }
 
 Expected<GaussianProcess> GaussianProcess::condition(const std::vector<JointVector>& x,

@@ -61,8 +61,10 @@ struct GpPrediction {
 };
 
 // -log p(y | X, theta) for standardised targets y (no prior), and its gradient with respect to
-// theta = (log l_1..6, log sf, log sn). Returns false when K is not positive definite.
-bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::VectorXd& y,
+// theta = (log l_1..6, log sf, log sn). Each column of y is one output with the same kernel (the
+// sum of the columns' values; a vector is one output). Returns false when K is not positive
+// definite.
+bool gp_negative_log_likelihood(const std::vector<JointVector>& x, const Eigen::MatrixXd& y,
                                 GpKernel kernel, bool wrap_angles, double min_noise_std,
                                 const Eigen::Matrix<double, 8, 1>& theta, double* value,
                                 Eigen::Matrix<double, 8, 1>* gradient);
@@ -75,6 +77,16 @@ class GaussianProcess {
   static Expected<GaussianProcess> fit(const std::vector<JointVector>& x,
                                        const std::vector<double>& y, const GpOptions& options,
                                        GpFitSummary* summary = nullptr);
+  // One set of hyperparameters for several outputs over the same inputs (the components of one
+  // vector quantity, e.g. a mode shape): each output is centred on its mean, all are divided by
+  // their pooled standard deviation, and the sum of their log marginal likelihoods (with the same
+  // prior as fit) is maximised. Conditioning each output on them (condition) gives the means of
+  // the shared model: a GP mean depends on sf / sn only, not on the output's own scale (up to the
+  // floor min_noise_std).
+  static Expected<GpHyperparameters> fit_shared(const std::vector<JointVector>& x,
+                                                const std::vector<std::vector<double>>& outputs,
+                                                const GpOptions& options,
+                                                GpFitSummary* summary = nullptr);
   // Conditions on the data with given hyperparameters (what reading a map file does).
   static Expected<GaussianProcess> condition(const std::vector<JointVector>& x,
                                              const std::vector<double>& y,

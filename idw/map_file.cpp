@@ -237,6 +237,23 @@ Expected<void> write_contents(const std::filesystem::path& file, const PostureMa
     REDMILL_TRY(gp->write("signal_std", signal, Dims{count}, "1"));
     REDMILL_TRY(gp->write("noise_std", noise, Dims{count}, "1"));
     REDMILL_TRY(gp->write("negative_log_likelihood", nll, Dims{count}, "1"));
+    if (map.oriented()) {
+      // One row per oriented mode: the hyperparameters its shape components share.
+      const auto& shape = map.shape_hyperparameters();
+      const std::uint64_t modes = shape.size();
+      std::vector<double> shape_length, shape_signal, shape_noise, shape_nll;
+      for (std::size_t r = 0; r < shape.size(); ++r) {
+        shape_length.insert(shape_length.end(), shape[r].length_scale.begin(),
+                            shape[r].length_scale.end());
+        shape_signal.push_back(shape[r].signal_std);
+        shape_noise.push_back(shape[r].noise_std);
+        shape_nll.push_back(map.shape_fit_summaries()[r].negative_log_likelihood);
+      }
+      REDMILL_TRY(gp->write("shape_length_scale_rad", shape_length, Dims{modes, kJoints}, "rad"));
+      REDMILL_TRY(gp->write("shape_signal_std", shape_signal, Dims{modes}, "1"));
+      REDMILL_TRY(gp->write("shape_noise_std", shape_noise, Dims{modes}, "1"));
+      REDMILL_TRY(gp->write("shape_negative_log_likelihood", shape_nll, Dims{modes}, "1"));
+    }
   }
   return root->close();
 }
@@ -467,7 +484,28 @@ Expected<PostureMap> read_map(const std::filesystem::path& path, MapFileInfo* in
       hyper[i].signal_std = (*signal)[i];
       hyper[i].noise_std = (*noise)[i];
     }
-    map = PostureMap::with_hyperparameters(std::move(samples), s, hyper);
+    // Shape hyperparameters: optional (maps written before they were fitted use the stiffness
+    // GP's, which is what those maps predicted with).
+    std::vector<GpHyperparameters> shape_hyper;
+    if (samples.front().oriented() && gp->has("shape_signal_std")) {
+      const std::uint64_t modes = samples.front().modes[0].size();
+      auto shape_length =
+          read_shaped<double>(*gp, "shape_length_scale_rad", Dims{modes, kJoints}, "rad");
+      if (!shape_length) return tl::unexpected(shape_length.error());
+      auto shape_signal = read_shaped<double>(*gp, "shape_signal_std", Dims{modes}, "1");
+      if (!shape_signal) return tl::unexpected(shape_signal.error());
+      auto shape_noise = read_shaped<double>(*gp, "shape_noise_std", Dims{modes}, "1");
+      if (!shape_noise) return tl::unexpected(shape_noise.error());
+      shape_hyper.resize(modes);
+      for (std::uint64_t r = 0; r < modes; ++r) {
+        for (int j = 0; j < kJoints; ++j) {
+          shape_hyper[r].length_scale[j] = (*shape_length)[r * kJoints + j];
+        }
+        shape_hyper[r].signal_std = (*shape_signal)[r];
+        shape_hyper[r].noise_std = (*shape_noise)[r];
+      }
+    }
+    map = PostureMap::with_hyperparameters(std::move(samples), s, hyper, shape_hyper);
   } else {
     map = PostureMap::build(std::move(samples), s);
   }

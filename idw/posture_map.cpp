@@ -289,7 +289,7 @@ std::size_t PostureMap::gp_count() const {
   return 3 * static_cast<std::size_t>(mode_count_[0] + mode_count_[1]);
 }
 
-Expected<void> PostureMap::make_gp_models(const GpMaker& make) {
+Expected<void> PostureMap::make_gp_models(const GpMaker& make, const ShapeHyperMaker& shape_hyper) {
   for (int d = 0; d < kDirections; ++d) {
     for (int r = 0; r < mode_count_[d]; ++r) {
       for (ModalParameter p : kFitted) {
@@ -309,19 +309,29 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make) {
     }
   }
   if (!oriented()) return {};
-  // The shapes of an oriented GP map: the components of the tracked (sign-aligned) sample
-  // shapes, with the stiffness GP's hyperparameters. IDW weights of all samples (the paper's
-  // power 1) average shapes that turn with the posture into a wrong direction between samples.
+  // The shapes of an oriented GP map: GPs of the components of the tracked (sign-aligned) sample
+  // shapes, with hyperparameters of their own. IDW weights of all samples (the paper's power 1)
+  // average shapes that turn with the posture into a wrong direction between samples, and the
+  // stiffness GP's length scales are far too long for a mode whose k is constant while its shape
+  // turns (the spindle's close pair).
   GpOptions linear = settings_.gp;
   linear.log_targets = false;
   for (int r = 0; r < mode_count_[0]; ++r) {
-    const GpHyperparameters& hyper =
-        gp_[static_cast<std::size_t>(3 * r + 2)].gp.hyperparameters();  // x list, mode r, k
+    std::vector<std::vector<double>> y(3);
+    for (const auto& s : samples_) {
+      for (int c = 0; c < 3; ++c) y[c].push_back(s.shapes[static_cast<std::size_t>(r)][c]);
+    }
+    GpFitSummary summary;
+    auto hyper = shape_hyper(r, y, summary);
+    if (!hyper) {
+      return fail("posture map: " + mode_label(samples_, 0, r) +
+                  ", shape: " + hyper.error().message);
+    }
+    shape_hyper_.push_back(*hyper);
+    shape_fit_.push_back(summary);
     std::array<GaussianProcess, 3> components;
     for (int c = 0; c < 3; ++c) {
-      std::vector<double> y;
-      for (const auto& s : samples_) y.push_back(s.shapes[static_cast<std::size_t>(r)][c]);
-      auto gp = GaussianProcess::condition(q_, y, hyper, linear);
+      auto gp = GaussianProcess::condition(q_, y[c], *hyper, linear);
       if (!gp) {
         return fail("posture map: oriented mode " + std::to_string(r) + ", shape component " +
                     std::to_string(c) + ": " + gp.error().message);
@@ -338,11 +348,12 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
                                        const ProgressCallback& progress) {
   REDMILL_TRY(map, from_samples(std::move(samples), settings));
   if (settings.method != MapMethod::kGaussianProcess) return map;
-  const std::size_t total = map.gp_count();
+  const std::size_t shapes = map.oriented() ? static_cast<std::size_t>(map.mode_count_[0]) : 0;
+  const std::size_t total = map.gp_count() + shapes;
   bool cancelled = false;
-  auto fitted = map.make_gp_models([&](int d, int r, ModalParameter p, const std::vector<double>& y,
-                                       std::size_t index,
-                                       GpParameterModel& model) -> Expected<GaussianProcess> {
+  const auto fit_parameter = [&](int d, int r, ModalParameter p, const std::vector<double>& y,
+                                 std::size_t index,
+                                 GpParameterModel& model) -> Expected<GaussianProcess> {
     if (!report(progress, {"GP " +
                                (map.oriented() ? "mode " + std::to_string(r)
                                                : std::string(kDirectionName[d]) + " mode " +
@@ -353,7 +364,19 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
       return fail("cancelled");
     }
     return GaussianProcess::fit(map.q_, y, settings.gp, &model.summary);
-  });
+  };
+  const auto fit_shape = [&](int r, const std::vector<std::vector<double>>& components,
+                             GpFitSummary& summary) -> Expected<GpHyperparameters> {
+    if (!report(progress, {"GP mode " + std::to_string(r) + " shape",
+                           map.gp_count() + static_cast<std::size_t>(r), total})) {
+      cancelled = true;
+      return fail("cancelled");
+    }
+    GpOptions linear = settings.gp;
+    linear.log_targets = false;
+    return GaussianProcess::fit_shared(map.q_, components, linear, &summary);
+  };
+  auto fitted = map.make_gp_models(fit_parameter, fit_shape);
   if (cancelled) return fail("posture map: cancelled");
   if (!fitted) return tl::unexpected(fitted.error());
   report(progress, {"GP done", total, total});
@@ -362,7 +385,8 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
 
 Expected<PostureMap> PostureMap::with_hyperparameters(
     std::vector<ModalSample> samples, const MapSettings& settings,
-    const std::vector<GpHyperparameters>& hyperparameters) {
+    const std::vector<GpHyperparameters>& hyperparameters,
+    const std::vector<GpHyperparameters>& shape_hyperparameters) {
   REDMILL_TRY(map, from_samples(std::move(samples), settings));
   if (settings.method != MapMethod::kGaussianProcess) return map;
   const std::size_t needed = map.gp_count();
@@ -370,13 +394,29 @@ Expected<PostureMap> PostureMap::with_hyperparameters(
     return fail("posture map: " + std::to_string(hyperparameters.size()) +
                 " GP hyperparameter sets; the samples' modes need " + std::to_string(needed));
   }
-  REDMILL_TRY(map.make_gp_models([&](int, int, ModalParameter, const std::vector<double>& y,
-                                     std::size_t index,
-                                     GpParameterModel& model) -> Expected<GaussianProcess> {
+  const std::size_t shapes = map.oriented() ? static_cast<std::size_t>(map.mode_count_[0]) : 0;
+  if (!shape_hyperparameters.empty() && shape_hyperparameters.size() != shapes) {
+    return fail("posture map: " + std::to_string(shape_hyperparameters.size()) +
+                " shape hyperparameter sets; the samples' oriented modes need " +
+                std::to_string(shapes));
+  }
+  const auto given = [&](int, int, ModalParameter, const std::vector<double>& y, std::size_t index,
+                         GpParameterModel& model) -> Expected<GaussianProcess> {
     model.summary.message = "hyperparameters given";
     model.summary.converged = true;
     return GaussianProcess::condition(map.q_, y, hyperparameters[index], settings.gp);
-  }));
+  };
+  const auto given_shape = [&](int r, const std::vector<std::vector<double>>&,
+                               GpFitSummary& summary) -> Expected<GpHyperparameters> {
+    summary.converged = true;
+    if (shape_hyperparameters.empty()) {
+      summary.message = "the stiffness GP's hyperparameters (no shape hyperparameters given)";
+      return hyperparameters[static_cast<std::size_t>(3 * r + 2)];  // x list, mode r, k
+    }
+    summary.message = "hyperparameters given";
+    return shape_hyperparameters[static_cast<std::size_t>(r)];
+  };
+  REDMILL_TRY(map.make_gp_models(given, given_shape));
   return map;
 }
 
@@ -629,6 +669,7 @@ Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& s
   if (!full) return tl::unexpected(full.error());
   std::vector<GpHyperparameters> hyper;
   for (const auto& m : full->gp_models()) hyper.push_back(m.gp.hyperparameters());
+  const std::vector<GpHyperparameters> shape_hyper = full->shape_hyperparameters();
 
   CrossValidationResult result;
   result.method = settings.method;
@@ -655,7 +696,7 @@ Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& s
     }
     Expected<PostureMap> map =
         settings.method == MapMethod::kGaussianProcess && !options.refit_hyperparameters
-            ? PostureMap::with_hyperparameters(std::move(train), settings, hyper)
+            ? PostureMap::with_hyperparameters(std::move(train), settings, hyper, shape_hyper)
             : PostureMap::build(std::move(train), settings);
     if (!map)
       return fail("cross-validation: fold " + std::to_string(f) + ": " + map.error().message);

@@ -75,8 +75,8 @@ struct MapPrediction {
   std::array<std::vector<PredictedMode>, kDirections> modes;
   // Oriented map: the unit base-frame shape of modes[0][r], normalised: IDW, the IDW-weighted sum
   // of the tracked sample shapes; GP, the GP means of the shape components, conditioned on the
-  // tracked sample shapes with the hyperparameters of the mode's stiffness GP (the shapes and k
-  // come from the same compliance, so they vary over the same joint scales).
+  // tracked sample shapes with the mode's own shape hyperparameters (fitted on its three
+  // components together: a shape can turn with the posture while k stays constant).
   std::vector<Eigen::Vector3d> shapes;
   double nearest_distance_rad = 0.0;  // IDW metric
   int nearest_sample = -1;
@@ -104,9 +104,12 @@ class PostureMap {
                                     const ProgressCallback& progress = {});
   // Rebuilds a GP map with known hyperparameters (no fit): what reading a map file does.
   // `hyperparameters` is ordered as gp_models() is: direction, mode, parameter (f, zeta, k).
+  // `shape_hyperparameters` (oriented maps), one set per mode as shape_hyperparameters() gives;
+  // empty: the mode's stiffness hyperparameters, as maps written before they were fitted had.
   static Expected<PostureMap> with_hyperparameters(
       std::vector<ModalSample> samples, const MapSettings& settings,
-      const std::vector<GpHyperparameters>& hyperparameters);
+      const std::vector<GpHyperparameters>& hyperparameters,
+      const std::vector<GpHyperparameters>& shape_hyperparameters = {});
 
   MapPrediction predict(const JointVector& q) const;
 
@@ -114,6 +117,10 @@ class PostureMap {
   const MapSettings& settings() const { return settings_; }
   double far_distance_rad() const { return far_distance_; }
   const std::vector<GpParameterModel>& gp_models() const { return gp_; }
+  // Oriented GP map: per mode, the hyperparameters its shape components share (fitted jointly on
+  // the three components: GaussianProcess::fit_shared) and that fit's summary.
+  const std::vector<GpHyperparameters>& shape_hyperparameters() const { return shape_hyper_; }
+  const std::vector<GpFitSummary>& shape_fit_summaries() const { return shape_fit_; }
   int modes_in(int direction) const { return mode_count_[direction]; }
   // Oriented map (samples with shapes): the modes' tracking across the samples.
   bool oriented() const { return !samples_.empty() && samples_.front().oriented(); }
@@ -136,9 +143,13 @@ class PostureMap {
   // settings and samples, the joint vectors and the far distance.
   static Expected<PostureMap> from_samples(std::vector<ModalSample> samples,
                                            const MapSettings& settings);
+  // The hyperparameters of oriented mode r's shape from its components' targets (x, y, z).
+  using ShapeHyperMaker = std::function<Expected<GpHyperparameters>(
+      int r, const std::vector<std::vector<double>>& components, GpFitSummary& summary)>;
   std::size_t gp_count() const;  // 3 parameters per mode and direction
-  // Makes every GP in the stored order; a failure names the direction, mode and parameter.
-  Expected<void> make_gp_models(const GpMaker& make);
+  // Makes every GP in the stored order, then an oriented map's shape GPs; a failure names the
+  // direction, mode and parameter.
+  Expected<void> make_gp_models(const GpMaker& make, const ShapeHyperMaker& shape_hyper);
 
   std::vector<ModalSample> samples_;
   std::vector<JointVector> q_;
@@ -146,9 +157,11 @@ class PostureMap {
   std::array<int, kDirections> mode_count_{};
   double far_distance_ = 0.0;
   std::vector<GpParameterModel> gp_;
-  // Oriented GP map: per mode, the GPs of the shape's x, y, z components (conditioned with the
-  // hyperparameters of the mode's stiffness GP; not fitted, not stored in map files).
+  // Oriented GP map: per mode, the GPs of the shape's x, y, z components, conditioned with the
+  // mode's shape hyperparameters.
   std::vector<std::array<GaussianProcess, 3>> shape_gp_;
+  std::vector<GpHyperparameters> shape_hyper_;
+  std::vector<GpFitSummary> shape_fit_;
   MapRecord record_;
   double tracking_worst_mac_ = 1.0;
   std::vector<std::string> tracking_ambiguities_;

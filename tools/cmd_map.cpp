@@ -199,6 +199,22 @@ void setup_build(CLI::App& map) {
         }
       }
       summary["gp"] = fits;
+      if (built->oriented()) {
+        nlohmann::json shape_fits = nlohmann::json::array();
+        for (std::size_t r = 0; r < built->shape_hyperparameters().size(); ++r) {
+          const auto& h = built->shape_hyperparameters()[r];
+          const auto& fit = built->shape_fit_summaries()[r];
+          const int mode = static_cast<int>(r);
+          shape_fits.push_back({{"mode", mode},
+                                {"mode_label", mode_label(built->samples(), 0, mode)},
+                                {"converged", fit.converged},
+                                {"negative_log_likelihood", fit.negative_log_likelihood},
+                                {"length_scale_rad", h.length_scale},
+                                {"signal_std", h.signal_std},
+                                {"noise_std", h.noise_std}});
+        }
+        summary["gp_shape"] = shape_fits;
+      }
     }
     write_json("", summary);
   });

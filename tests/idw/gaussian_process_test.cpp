@@ -72,6 +72,83 @@ TEST(GpLikelihood, AnalyticGradientMatchesFiniteDifferences) {
   }
 }
 
+// Outputs sharing the kernel (a mode shape's components): the value is the sum of the columns'
+// values, and its analytic gradient still matches finite differences.
+TEST(GpLikelihood, SeveralOutputsAddAndKeepAnExactGradient) {
+  const auto samples = smooth_samples(12, 3);
+  std::vector<JointVector> x;
+  Eigen::MatrixXd y(12, 2);
+  for (int i = 0; i < 12; ++i) {
+    x.push_back(samples[i].q_rad);
+    y(i, 0) = (samples[i].modes[0][0].natural_frequency_hz - 350.0) / 40.0;
+    y(i, 1) = std::sin(2.0 * samples[i].q_rad[3]);
+  }
+  Eigen::Matrix<double, 8, 1> theta;
+  theta << -0.5, 0.2, -0.3, 0.4, -0.2, 0.1, 0.1, -2.5;
+  double both = 0.0, first = 0.0, second = 0.0;
+  Eigen::Matrix<double, 8, 1> gradient, g0, g1;
+  const GpKernel kernel = GpKernel::kMatern52;
+  ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, true, 1e-4, theta, &both, &gradient));
+  ASSERT_TRUE(gp_negative_log_likelihood(x, y.col(0), kernel, true, 1e-4, theta, &first, &g0));
+  ASSERT_TRUE(gp_negative_log_likelihood(x, y.col(1), kernel, true, 1e-4, theta, &second, &g1));
+  EXPECT_NEAR(both, first + second, 1e-10 * std::abs(both));
+  for (int p = 0; p < 8; ++p) {
+    EXPECT_NEAR(gradient[p], g0[p] + g1[p], 1e-9 * std::max(1.0, std::abs(gradient[p])));
+    const double h = 1e-6;
+    Eigen::Matrix<double, 8, 1> tp = theta, tm = theta;
+    tp[p] += h;
+    tm[p] -= h;
+    double vp = 0, vm = 0;
+    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, true, 1e-4, tp, &vp, nullptr));
+    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, true, 1e-4, tm, &vm, nullptr));
+    const double numeric = (vp - vm) / (2 * h);
+    EXPECT_NEAR(gradient[p], numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << p;
+  }
+}
+
+// A shared fit of one output is the single-output fit; outputs of different scale share it.
+TEST(GaussianProcess, SharedFitOfOneOutputIsTheSingleFitAndScaleDoesNotMatter) {
+  std::vector<JointVector> x;
+  std::vector<double> a, b;
+  for (int i = 0; i < 15; ++i) {
+    JointVector q = JointVector::Zero();
+    q[3] = -1.5 + 3.0 * i / 14.0;
+    q[0] = 0.1 * std::cos(3.0 * i);
+    x.push_back(q);
+    a.push_back(std::sin(q[3]));
+    b.push_back(1e-3 * std::cos(q[3]));
+  }
+  GpOptions options;
+  options.log_targets = false;
+  auto single = GaussianProcess::fit(x, a, options);
+  ASSERT_TRUE(single) << single.error().message;
+  auto shared = GaussianProcess::fit_shared(x, {a}, options);
+  ASSERT_TRUE(shared) << shared.error().message;
+  for (int j = 0; j < kJoints; ++j) {
+    EXPECT_NEAR(shared->length_scale[j], single->hyperparameters().length_scale[j],
+                1e-9 * single->hyperparameters().length_scale[j]);
+  }
+  // The pooled scale: outputs in other units (all scaled alike) give the same hyperparameters.
+  std::vector<double> a_scaled = a, b_scaled = b;
+  for (double& v : a_scaled) v *= 1e4;
+  for (double& v : b_scaled) v *= 1e4;
+  auto pair = GaussianProcess::fit_shared(x, {a, b}, options);
+  auto pair_scaled = GaussianProcess::fit_shared(x, {a_scaled, b_scaled}, options);
+  ASSERT_TRUE(pair && pair_scaled);
+  // (Compared through predictions: the joints that never move leave flat directions in which
+  // round-off moves the optimum's length scales without changing any prediction.)
+  auto gp = GaussianProcess::condition(x, a, *pair, options);
+  auto gp_scaled = GaussianProcess::condition(x, a, *pair_scaled, options);
+  ASSERT_TRUE(gp && gp_scaled);
+  for (double t : {-1.2, -0.35, 0.4, 1.3}) {
+    JointVector q = JointVector::Zero();
+    q[3] = t;
+    EXPECT_NEAR(gp->predict(q).mean, gp_scaled->predict(q).mean, 1e-6) << t;
+    EXPECT_NEAR(gp->predict(q).mean, std::sin(t), 1e-3) << t;
+  }
+  EXPECT_FALSE(GaussianProcess::fit_shared(x, {}, options));
+}
+
 TEST(GaussianProcess, RecoversASmoothFunctionAndItsUncertainty) {
   // 1-D in joint 4: y = sin(q4), 15 samples on [-1.5, 1.5].
   std::vector<JointVector> x;

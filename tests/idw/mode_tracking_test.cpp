@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "idw/map_file.hpp"
@@ -200,9 +201,9 @@ TEST(OrientedPostureMap, InterpolatesTrackedModesAcrossTheCrossingAndKeepsShapes
   }
 }
 
-// A GP oriented map takes its shapes from GPs of the shape components (with the mode's stiffness
-// GP's hyperparameters): between samples 15 deg of turn apart it follows the turning shape, where
-// IDW of all samples with the paper's power 1 averages far-away shapes into a wrong direction.
+// A GP oriented map takes its shapes from GPs of the shape components: between samples 15 deg of
+// turn apart it follows the turning shape, where IDW of all samples with the paper's power 1
+// averages far-away shapes into a wrong direction.
 TEST(OrientedPostureMap, GpShapesFollowAShapeThatTurnsBetweenSamples) {
   auto shaped_at = [](double t) {
     const double angle = t * kPi / 3.0;  // 0 -> 60 deg
@@ -252,6 +253,91 @@ TEST(OrientedPostureMap, GpShapesFollowAShapeThatTurnsBetweenSamples) {
   const MapPrediction before = map->predict(posture_at(0.3));
   const MapPrediction after = read->predict(posture_at(0.3));
   ASSERT_EQ(after.shapes.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_LT((after.shapes[r] - before.shapes[r]).norm(), 1e-9);
+  }
+}
+
+// The bundled cell's spindle pair: k, f and zeta constant up to identification noise while the
+// shapes turn with the posture. A GP of that noise-only k has long length scales and a large noise
+// share; conditioning the shapes with them (what maps did before shapes had hyperparameters of
+// their own, and what a map file without them still does) smooths the turn away. The shapes'
+// own fit follows it.
+TEST(OrientedPostureMap, ShapesGetTheirOwnHyperparametersWhereKIsConstant) {
+  const auto angle_at = [](const JointVector& q) {
+    return 0.7 * std::sin(2.0 * q[3]) + 0.3 * q[0];
+  };
+  const auto q_at = [](double a, double b) {
+    JointVector q = JointVector::Zero();
+    q[0] = a;
+    q[3] = b;
+    q[4] = 0.2;
+    return q;
+  };
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<ModalSample> samples;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      ModalSample s;
+      s.posture_index = static_cast<int>(samples.size());
+      s.q_rad = q_at(-0.6 + 0.3 * i, -0.9 + 0.36 * j);
+      const double a = angle_at(s.q_rad);
+      const double e = 1e-3;  // relative identification noise
+      s.modes[0] = {mode_from_stiffness(1200.0 * (1 + e * noise(rng)), 0.03 * (1 + e * noise(rng)),
+                                        8e7 * (1 + e * noise(rng))),
+                    mode_from_stiffness(1300.0 * (1 + e * noise(rng)), 0.03 * (1 + e * noise(rng)),
+                                        8e7 * (1 + e * noise(rng)))};
+      s.shapes = {Eigen::Vector3d(std::cos(a), std::sin(a), 0.0),
+                  Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0)};
+      samples.push_back(std::move(s));
+    }
+  }
+  MapSettings gp;
+  gp.method = MapMethod::kGaussianProcess;
+  auto map = PostureMap::build(samples, gp);
+  ASSERT_TRUE(map) << map.error().message;
+  ASSERT_EQ(map->shape_hyperparameters().size(), 2u);
+  std::vector<GpHyperparameters> hyper;
+  for (const auto& m : map->gp_models()) hyper.push_back(m.gp.hyperparameters());
+  auto stiffness_shapes = PostureMap::with_hyperparameters(samples, gp, hyper);
+  ASSERT_TRUE(stiffness_shapes) << stiffness_shapes.error().message;
+  double worst_deg = 0.0, worst_stiffness_deg = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const JointVector q = q_at(-0.45 + 0.3 * i, -0.72 + 0.36 * j);  // between the samples
+      const double a = angle_at(q);
+      const Eigen::Vector3d truth(std::cos(a), std::sin(a), 0.0);
+      const auto off_deg = [&truth](const Eigen::Vector3d& u) {
+        return std::acos(std::min(1.0, std::abs(u.dot(truth)))) / kRadPerDeg;
+      };
+      worst_deg = std::max(worst_deg, off_deg(map->predict(q).shapes[0]));
+      worst_stiffness_deg =
+          std::max(worst_stiffness_deg, off_deg(stiffness_shapes->predict(q).shapes[0]));
+    }
+  }
+  std::printf(
+      "worst shape error between samples: own hyperparameters %.3f deg, the stiffness "
+      "GP's %.3f deg\n",
+      worst_deg, worst_stiffness_deg);
+  EXPECT_LT(worst_deg, 1.0);
+  EXPECT_GT(worst_stiffness_deg, 3.0);
+  // The map file keeps the shape hyperparameters: its map predicts the same shapes.
+  const testing::TemporaryFolder folder;
+  ASSERT_TRUE(write_map(folder / "gp.h5", *map));
+  auto read = read_map(folder / "gp.h5");
+  ASSERT_TRUE(read) << read.error().message;
+  ASSERT_EQ(read->shape_hyperparameters().size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(read->shape_hyperparameters()[r].length_scale,
+              map->shape_hyperparameters()[r].length_scale);
+    EXPECT_EQ(read->shape_hyperparameters()[r].signal_std,
+              map->shape_hyperparameters()[r].signal_std);
+    EXPECT_EQ(read->shape_hyperparameters()[r].noise_std,
+              map->shape_hyperparameters()[r].noise_std);
+  }
+  const JointVector q = q_at(0.1, 0.35);
+  const MapPrediction before = map->predict(q), after = read->predict(q);
   for (std::size_t r = 0; r < 2; ++r) {
     EXPECT_LT((after.shapes[r] - before.shapes[r]).norm(), 1e-9);
   }
