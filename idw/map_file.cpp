@@ -138,6 +138,7 @@ Expected<void> write_contents(const std::filesystem::path& file, const PostureMa
       settings->set_attribute("idw_coincidence_tolerance_rad", s.idw.coincidence_tolerance_rad));
   REDMILL_TRY(settings->set_attribute("wrap_angles", Int{s.idw.metric.wrap_angles ? 1 : 0}));
   REDMILL_TRY(settings->set_attribute("far_distance_rad", s.far_distance_rad));
+  REDMILL_TRY(settings->set_attribute("min_mode_samples", Int{s.min_mode_samples}));
   REDMILL_TRY(settings->set_attribute("gp_kernel", std::string_view(to_string(s.gp.kernel))));
   REDMILL_TRY(settings->set_attribute("gp_log_targets", Int{s.gp.log_targets ? 1 : 0}));
   REDMILL_TRY(settings->set_attribute("gp_min_noise_std", s.gp.min_noise_std));
@@ -196,6 +197,16 @@ Expected<void> write_contents(const std::filesystem::path& file, const PostureMa
         for (const auto& u : sample.shapes) shape.insert(shape.end(), {u.x(), u.y(), u.z()});
       }
       REDMILL_TRY(dir->write("shape", shape, Dims{n, m, 3}, "1"));
+      // Postures that lack a tracked mode: their values there are 0, never read as a mode.
+      const bool holes = std::any_of(samples.begin(), samples.end(),
+                                     [](const ModalSample& s) { return !s.present.empty(); });
+      if (holes) {
+        std::vector<Int> present;
+        for (const auto& sample : samples) {
+          for (std::size_t r = 0; r < m; ++r) present.push_back(sample.has_mode(r) ? 1 : 0);
+        }
+        REDMILL_TRY(dir->write("present", present, Dims{n, m}, "1"));
+      }
     }
   }
   if (map.oriented()) {
@@ -342,6 +353,11 @@ Expected<PostureMap> read_map(const std::filesystem::path& path, MapFileInfo* in
     s.idw.coincidence_tolerance_rad = *tolerance;
     s.idw.metric.wrap_angles = *wrap != 0;
     s.far_distance_rad = *far;
+    if (settings->has_attribute("min_mode_samples")) {  // absent in maps written before it
+      auto min_mode_samples = settings->int_attribute("min_mode_samples");
+      if (!min_mode_samples) return tl::unexpected(min_mode_samples.error());
+      s.min_mode_samples = static_cast<int>(*min_mode_samples);
+    }
     s.gp.kernel = *kernel;
     s.gp.wrap_angles = *wrap != 0;
     s.gp.log_targets = *log_targets != 0;
@@ -425,8 +441,29 @@ Expected<PostureMap> read_map(const std::filesystem::path& path, MapFileInfo* in
       }
       auto shape = read_shaped<double>(*dir, "shape", Dims{n, m, 3}, "1");
       if (!shape) return tl::unexpected(shape.error());
+      // Optional (maps written before holes, and maps without any): every mode present.
+      std::vector<std::int64_t> present;
+      if (dir->has("present")) {
+        auto read = read_shaped<std::int64_t>(*dir, "present", Dims{n, m}, "1");
+        if (!read) return tl::unexpected(read.error());
+        present = std::move(*read);
+        for (std::uint64_t i = 0; i < n * m; ++i) {
+          if (present[i] != 0 && present[i] != 1) {
+            return fail(dir->where("present") + "sample " + std::to_string(i / m) + ", mode " +
+                        std::to_string(i % m) + ": " + std::to_string(present[i]) +
+                        ", expected 0 or 1");
+          }
+        }
+      }
       for (std::uint64_t i = 0; i < n; ++i) {
+        if (!present.empty()) samples[i].present.assign(m, true);
         for (std::uint64_t r = 0; r < m; ++r) {
+          if (!present.empty() && present[i * m + r] == 0) {
+            samples[i].present[r] = false;
+            samples[i].modes[d][r] = Mode{};
+            samples[i].shapes.push_back(Eigen::Vector3d::Zero());
+            continue;
+          }
           const Eigen::Vector3d u((*shape)[(i * m + r) * 3], (*shape)[(i * m + r) * 3 + 1],
                                   (*shape)[(i * m + r) * 3 + 2]);
           if (!u.allFinite() || !(u.norm() > 0.0)) {

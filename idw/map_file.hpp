@@ -6,7 +6,8 @@
 //                          optional robot_name, robot_fingerprint (the robot the map was built
 //                          for: robot::arm_fingerprint; absent in older files = not recorded)
 //   /settings              attributes idw_power, idw_neighbours, idw_coincidence_tolerance_rad,
-//                          wrap_angles (0|1), far_distance_rad (0 = automatic), gp_kernel,
+//                          wrap_angles (0|1), far_distance_rad (0 = automatic),
+//                          min_mode_samples (optional, 0 when absent), gp_kernel,
 //                          gp_log_targets (0|1), gp_min_noise_std, gp_prior_log_sd,
 //                          gp_signal_prior_log_sd, gp_restarts, gp_max_iterations;
 //                          dataset joint_weights (6, "1")
@@ -19,7 +20,10 @@
 //                          idw_neighbours (C, "1")
 //   /samples/x, /samples/y attribute modes (m); natural_frequency_hz (n x m, Hz),
 //                          damping_ratio (n x m, "1"), modal_mass_kg (n x m, kg),
-//                          stiffness_n_per_m (n x m, N/m)
+//                          stiffness_n_per_m (n x m, N/m); an oriented map's x group also
+//                          shape (n x m x 3, "1") and, when some posture lacks a tracked mode,
+//                          present (n x m, "1": 1 = the posture has the mode; 0 = a hole, its
+//                          values stored as 0 and never read as a mode; absent = all present)
 //   /gp                    (method gp) one row per (direction, mode, parameter), in that order:
 //                          direction (M, "1": 0=x, 1=y), mode (M, "1"), parameter (M, "1":
 //                          0=f_hz, 1=zeta, 2=stiffness_n_per_m), length_scale_rad (M x 6, rad),

@@ -52,8 +52,12 @@ std::vector<std::array<std::vector<Mode>, kDirections>> gp_leave_one_out(const P
           for (double& v : values[p]) v = std::exp(v);
         }
       }
-      for (std::size_t i = 0; i < n; ++i) {
-        out[i][d].push_back(mode_from_stiffness(values[0][i], values[1][i], values[2][i]));
+      // The GPs are trained on the samples that have the mode; the others get none (Mode{}).
+      for (std::size_t i = 0; i < n; ++i) out[i][d].push_back(Mode{});
+      const auto& with = map.samples_with_mode(d, r);
+      for (std::size_t i = 0; i < with.size(); ++i) {
+        out[static_cast<std::size_t>(with[i])][d].back() =
+            mode_from_stiffness(values[0][i], values[1][i], values[2][i]);
       }
     }
   }
@@ -139,7 +143,7 @@ Expected<SelectedMap> select_map(std::vector<ModalSample> samples, const MapSett
   } else if (auto built = PostureMap::build(samples, gp); !built) {
     gp_score.note = "fit failed: " + built.error().message;
   } else if (loo) {
-    set_scores(gp_score, prediction_errors(samples, gp_leave_one_out(*built)));
+    set_scores(gp_score, prediction_errors(built->samples(), gp_leave_one_out(*built)));
     gp_map = std::move(*built);
   } else {
     std::vector<GpHyperparameters> hyper;

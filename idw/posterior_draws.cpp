@@ -57,17 +57,21 @@ Expected<PosteriorSampler> PosteriorSampler::make(const PostureMap& map, int dra
   const int n = static_cast<int>(samples.size());
   const bool logs = map.settings().gp.log_targets;
   // Standardised targets, one column per GP.
-  Eigen::MatrixXd y(n, m);
+  // A sample without the mode (a hole of an oriented map) sits at the column's mean: it adds
+  // nothing to the correlations.
+  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(n, m);
   for (int j = 0; j < m; ++j) {
     const auto& model = models[static_cast<std::size_t>(j)];
-    for (int i = 0; i < n; ++i) {
+    const auto& with = map.samples_with_mode(model.direction, model.mode);
+    double mean = 0.0;
+    for (int i : with) {
       const double v =
           parameter_value(samples[static_cast<std::size_t>(i)].modes[model.direction][model.mode],
                           static_cast<int>(model.parameter));
       y(i, j) = logs ? std::log(v) : v;
+      mean += y(i, j) / static_cast<double>(with.size());
     }
-    const double mean = y.col(j).mean();
-    y.col(j).array() -= mean;
+    for (int i : with) y(i, j) -= mean;
     const double norm = y.col(j).norm();
     // A parameter that never changes is uncorrelated with the others.
     if (norm > 1e-12 * (1.0 + std::abs(mean))) {
@@ -87,18 +91,19 @@ Expected<PosteriorSampler> PosteriorSampler::make(const PostureMap& map, int dra
   PosteriorSampler sampler;
   sampler.sd_factor_ = Eigen::VectorXd::Ones(m);
   for (int j = 0; j < m; ++j) {
-    const auto& gp = models[static_cast<std::size_t>(j)].gp;
-    const std::vector<double> mean = gp.leave_one_out_means(), sd = gp.leave_one_out_stds();
+    const auto& model = models[static_cast<std::size_t>(j)];
+    const std::vector<double> mean = model.gp.leave_one_out_means(),
+                              sd = model.gp.leave_one_out_stds();
+    // The GP's training samples are the samples that have the mode, in order.
+    const auto& with = map.samples_with_mode(model.direction, model.mode);
     double squares = 0.0;
     int count = 0;
-    for (int i = 0; i < n && i < static_cast<int>(mean.size()); ++i) {
-      if (!(sd[static_cast<std::size_t>(i)] > 0.0)) continue;
+    for (std::size_t i = 0; i < with.size() && i < mean.size(); ++i) {
+      if (!(sd[i] > 0.0)) continue;
       const double v = parameter_value(
-          samples[static_cast<std::size_t>(i)].modes[models[static_cast<std::size_t>(j)].direction]
-                                                    [models[static_cast<std::size_t>(j)].mode],
-          static_cast<int>(models[static_cast<std::size_t>(j)].parameter));
-      const double z = ((logs ? std::log(v) : v) - mean[static_cast<std::size_t>(i)]) /
-                       sd[static_cast<std::size_t>(i)];
+          samples[static_cast<std::size_t>(with[i])].modes[model.direction][model.mode],
+          static_cast<int>(model.parameter));
+      const double z = ((logs ? std::log(v) : v) - mean[i]) / sd[i];
       squares += z * z;
       ++count;
     }

@@ -80,11 +80,15 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
     }
     for (int d = 0; d < kDirections; ++d) {
       const auto& modes = samples[s].modes[d];
-      if (static_cast<int>(modes.size()) != count[d]) {
+      // Oriented samples may lack modes: tracking puts them into the tracked modes' slots.
+      const bool tracked_layout = samples[s].oriented() && !samples[0].present.empty();
+      if (static_cast<int>(modes.size()) != count[d] &&
+          (!samples[s].oriented() || tracked_layout)) {
         if (samples[s].oriented()) {
           return fail("posture map: " + sample_name(samples, s) + ": " +
-                      std::to_string(modes.size()) + " oriented modes, " + sample_name(samples, 0) +
-                      " has " + std::to_string(count[d]) + " (every posture needs the same count)");
+                      std::to_string(modes.size()) + " tracked modes, " + sample_name(samples, 0) +
+                      " has " + std::to_string(count[d]) +
+                      " (samples with present masks are in one tracked layout)");
         }
         return fail("posture map: " + sample_name(samples, s) + ", direction " + kDirectionName[d] +
                     ": " + std::to_string(modes.size()) + " modes, " + sample_name(samples, 0) +
@@ -92,6 +96,7 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
                     " (modes are matched by index: every sample needs the same count)");
       }
       for (std::size_t r = 0; r < modes.size(); ++r) {
+        if (d == 0 && !samples[s].has_mode(r)) continue;  // a hole of a tracked layout
         const Mode& m = modes[r];
         const std::string who = "posture map: " + sample_name(samples, s) + ", " +
                                 sample_mode_label(samples[s], d, r) + ": ";
@@ -111,8 +116,13 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
       }
     }
   }
-  if (count[0] + count[1] == 0) return fail("posture map: the samples have no modes");
   const bool oriented = samples[0].oriented();
+  if (oriented) {
+    for (const auto& sample : samples) {
+      count[0] = std::max(count[0], static_cast<int>(sample.modes[0].size()));
+    }
+  }
+  if (count[0] + count[1] == 0) return fail("posture map: the samples have no modes");
   for (std::size_t s = 0; s < samples.size(); ++s) {
     if (samples[s].oriented() != oriented) {
       return fail("posture map: " + sample_name(samples, s) + " is " +
@@ -123,6 +133,18 @@ Expected<std::array<int, kDirections>> check_samples(const std::vector<ModalSamp
         (samples[s].shapes.size() != samples[s].modes[0].size() || !samples[s].modes[1].empty())) {
       return fail("posture map: " + sample_name(samples, s) +
                   ": an oriented sample needs one shape per mode and no y list");
+    }
+    if (!samples[s].present.empty() && samples[s].present.size() != samples[s].modes[0].size()) {
+      return fail("posture map: " + sample_name(samples, s) + ": " +
+                  std::to_string(samples[s].present.size()) + " present flags for " +
+                  std::to_string(samples[s].modes[0].size()) + " modes");
+    }
+    if (samples[s].present.empty() != samples[0].present.empty()) {
+      return fail("posture map: " + sample_name(samples, s) +
+                  (samples[s].present.empty() ? " has no" : " has a") + " present mask, " +
+                  sample_name(samples, 0) +
+                  (samples[0].present.empty() ? " has none" : " has one") +
+                  ": a map's samples are all in a tracked layout or none");
     }
   }
   return count;
@@ -163,15 +185,38 @@ double automatic_far_distance(const std::vector<JointVector>& q, const JointMetr
   return std::max(2.0 * largest_nearest, longest_edge);
 }
 
-std::vector<double> targets(const std::vector<ModalSample>& samples, int d, int r, ModalParameter p,
-                            bool log_targets) {
+std::vector<double> targets(const std::vector<ModalSample>& samples, const std::vector<int>& with,
+                            int d, int r, ModalParameter p, bool log_targets) {
   std::vector<double> y;
-  y.reserve(samples.size());
-  for (const auto& s : samples) {
-    const double v = value_of(s.modes[d][r], p);
+  y.reserve(with.size());
+  for (int s : with) {
+    const double v = value_of(samples[static_cast<std::size_t>(s)].modes[d][r], p);
     y.push_back(log_targets ? std::log(v) : v);
   }
   return y;
+}
+
+// An oriented layout without mode `r` in any sample but those of `keep`; masks cleared when no
+// hole is left.
+void keep_modes(std::vector<ModalSample>& samples, const std::vector<int>& keep) {
+  bool holes = false;
+  for (auto& sample : samples) {
+    ModalSample kept = sample;
+    kept.modes[0].clear();
+    kept.shapes.clear();
+    kept.present.clear();
+    for (int r : keep) {
+      const auto i = static_cast<std::size_t>(r);
+      kept.modes[0].push_back(sample.modes[0][i]);
+      kept.shapes.push_back(sample.shapes[i]);
+      kept.present.push_back(sample.has_mode(i));
+      holes = holes || !sample.has_mode(i);
+    }
+    sample = std::move(kept);
+  }
+  if (!holes) {
+    for (auto& sample : samples) sample.present.clear();
+  }
 }
 
 }  // namespace
@@ -179,7 +224,8 @@ std::vector<double> targets(const std::vector<ModalSample>& samples, int d, int 
 Eigen::Vector3d mean_shape(const std::vector<ModalSample>& samples, int mode) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& s : samples) {
-    if (s.oriented() && mode >= 0 && static_cast<std::size_t>(mode) < s.shapes.size()) {
+    if (s.oriented() && mode >= 0 && static_cast<std::size_t>(mode) < s.shapes.size() &&
+        s.has_mode(static_cast<std::size_t>(mode))) {
       const Eigen::Vector3d u = s.shapes[static_cast<std::size_t>(mode)].normalized();
       // Tracked shapes are sign-aligned between neighbours; align with the running sum too.
       sum += sum.dot(u) < 0.0 ? Eigen::Vector3d(-u) : u;
@@ -196,7 +242,8 @@ std::string mode_label(const std::vector<ModalSample>& samples, int direction, i
   double f = 0.0;
   int n = 0;
   for (const auto& s : samples) {
-    if (mode >= 0 && static_cast<std::size_t>(mode) < s.modes[0].size()) {
+    if (mode >= 0 && static_cast<std::size_t>(mode) < s.modes[0].size() &&
+        s.has_mode(static_cast<std::size_t>(mode))) {
       f += s.modes[0][static_cast<std::size_t>(mode)].natural_frequency_hz;
       ++n;
     }
@@ -240,6 +287,10 @@ Expected<void> MapSettings::validate() const {
     return fail("map settings: far_distance_rad = " + format_number(far_distance_rad) +
                 ": must be >= 0 (0 = automatic)");
   }
+  if (min_mode_samples < 0) {
+    return fail("map settings: min_mode_samples = " + std::to_string(min_mode_samples) +
+                ": must be >= 0");
+  }
   return {};
 }
 
@@ -248,9 +299,10 @@ Expected<PostureMap> PostureMap::from_samples(std::vector<ModalSample> samples,
   REDMILL_TRY(settings.validate());
   REDMILL_TRY(count, check_samples(samples, settings));
   PostureMap map;
-  if (samples.front().oriented()) {
-    // Track (reorder, align signs) in the map's own metric: sample r of every posture is then one
-    // physical mode. Samples from samples_from_campaign are tracked already (same result).
+  if (samples.front().oriented() && samples.front().present.empty()) {
+    // Track (reorder, align signs, find holes) in the map's own metric: sample r of every posture
+    // is then one physical mode, or a hole. Samples from samples_from_campaign are tracked
+    // already (same result).
     std::vector<JointVector> q;
     std::vector<std::vector<ShapedMode>> sets;
     std::vector<std::string> names;
@@ -266,19 +318,65 @@ Expected<PostureMap> PostureMap::from_samples(std::vector<ModalSample> samples,
     TrackingOptions tracking;
     tracking.metric = settings.idw.metric;
     REDMILL_TRY(tracked, track_modes(q, sets, names, tracking));
+    const bool complete = tracked.complete();
     for (std::size_t s = 0; s < samples.size(); ++s) {
-      for (std::size_t r = 0; r < tracked.sets[s].size(); ++r) {
-        samples[s].modes[0][r] = tracked.sets[s][r].mode;
-        samples[s].shapes[r] = tracked.sets[s][r].shape;
+      samples[s].modes[0].clear();
+      samples[s].shapes.clear();
+      for (const auto& m : tracked.sets[s]) {
+        samples[s].modes[0].push_back(m.mode);
+        samples[s].shapes.push_back(m.shape);
       }
+      samples[s].present = complete ? std::vector<bool>() : tracked.present[s];
     }
     map.tracking_worst_mac_ = tracked.worst_mac;
     map.tracking_ambiguities_ = std::move(tracked.ambiguities);
+  }
+  if (samples.front().oriented()) {
+    // A tracked mode in too few samples cannot be interpolated: drop it, and say so.
+    const int slots = static_cast<int>(samples.front().modes[0].size());
+    const int need = std::min(static_cast<int>(samples.size()),
+                              std::max(GaussianProcess::kMinSamples, settings.min_mode_samples));
+    std::vector<int> keep;
+    for (int r = 0; r < slots; ++r) {
+      int with = 0;
+      for (const auto& sample : samples) with += sample.has_mode(static_cast<std::size_t>(r));
+      if (with >= need) {
+        keep.push_back(r);
+        continue;
+      }
+      map.notes_.push_back(
+          mode_label(samples, 0, r) + " is in " + std::to_string(with) + " of " +
+          std::to_string(samples.size()) + " samples, fewer than " + std::to_string(need) +
+          " (min_mode_samples " + std::to_string(settings.min_mode_samples) + ", GP minimum " +
+          std::to_string(GaussianProcess::kMinSamples) + "): dropped from the map");
+    }
+    if (keep.empty()) {
+      return fail("posture map: every tracked mode is in too few samples (" + std::to_string(need) +
+                  " needed): " + map.notes_.front());
+    }
+    keep_modes(samples, keep);
+    map.kept_modes_ = keep;
+    map.tracked_modes_ = static_cast<std::size_t>(slots);
+    count[0] = static_cast<int>(keep.size());
   }
   map.samples_ = std::move(samples);
   map.settings_ = settings;
   map.mode_count_ = count;
   for (const auto& s : map.samples_) map.q_.push_back(s.q_rad);
+  for (int d = 0; d < kDirections; ++d) {
+    map.carriers_[d].assign(static_cast<std::size_t>(count[d]), {});
+    map.carrier_q_[d].assign(static_cast<std::size_t>(count[d]), {});
+    for (int r = 0; r < count[d]; ++r) {
+      for (std::size_t i = 0; i < map.samples_.size(); ++i) {
+        if (d == 1 || map.samples_[i].has_mode(static_cast<std::size_t>(r))) {
+          map.carriers_[d][r].push_back(static_cast<int>(i));
+          map.carrier_q_[d][r].push_back(map.q_[i]);
+        } else {
+          map.holes_ = true;
+        }
+      }
+    }
+  }
   map.far_distance_ = settings.far_distance_rad > 0.0
                           ? settings.far_distance_rad
                           : automatic_far_distance(map.q_, settings.idw.metric);
@@ -297,8 +395,9 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make, const ShapeHyperM
         model.direction = d;
         model.mode = r;
         model.parameter = p;
-        auto gp =
-            make(d, r, p, targets(samples_, d, r, p, settings_.gp.log_targets), gp_.size(), model);
+        auto gp = make(d, r, p, carrier_q_[d][r],
+                       targets(samples_, carriers_[d][r], d, r, p, settings_.gp.log_targets),
+                       gp_.size(), model);
         if (!gp) {
           return fail("posture map: " + mode_label(samples_, d, r) + ", " + to_string(p) + ": " +
                       gp.error().message);
@@ -318,11 +417,15 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make, const ShapeHyperM
   linear.log_targets = false;
   for (int r = 0; r < mode_count_[0]; ++r) {
     std::vector<std::vector<double>> y(3);
-    for (const auto& s : samples_) {
-      for (int c = 0; c < 3; ++c) y[c].push_back(s.shapes[static_cast<std::size_t>(r)][c]);
+    const auto& q = carrier_q_[0][r];
+    for (int i : carriers_[0][r]) {
+      for (int c = 0; c < 3; ++c) {
+        y[c].push_back(
+            samples_[static_cast<std::size_t>(i)].shapes[static_cast<std::size_t>(r)][c]);
+      }
     }
     GpFitSummary summary;
-    auto hyper = shape_hyper(r, y, summary);
+    auto hyper = shape_hyper(r, q, y, summary);
     if (!hyper) {
       return fail("posture map: " + mode_label(samples_, 0, r) +
                   ", shape: " + hyper.error().message);
@@ -331,7 +434,7 @@ Expected<void> PostureMap::make_gp_models(const GpMaker& make, const ShapeHyperM
     shape_fit_.push_back(summary);
     std::array<GaussianProcess, 3> components;
     for (int c = 0; c < 3; ++c) {
-      auto gp = GaussianProcess::condition(q_, y[c], *hyper, linear);
+      auto gp = GaussianProcess::condition(q, y[c], *hyper, linear);
       if (!gp) {
         return fail("posture map: oriented mode " + std::to_string(r) + ", shape component " +
                     std::to_string(c) + ": " + gp.error().message);
@@ -351,8 +454,8 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
   const std::size_t shapes = map.oriented() ? static_cast<std::size_t>(map.mode_count_[0]) : 0;
   const std::size_t total = map.gp_count() + shapes;
   bool cancelled = false;
-  const auto fit_parameter = [&](int d, int r, ModalParameter p, const std::vector<double>& y,
-                                 std::size_t index,
+  const auto fit_parameter = [&](int d, int r, ModalParameter p, const std::vector<JointVector>& q,
+                                 const std::vector<double>& y, std::size_t index,
                                  GpParameterModel& model) -> Expected<GaussianProcess> {
     if (!report(progress, {"GP " +
                                (map.oriented() ? "mode " + std::to_string(r)
@@ -363,9 +466,10 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
       cancelled = true;
       return fail("cancelled");
     }
-    return GaussianProcess::fit(map.q_, y, settings.gp, &model.summary);
+    return GaussianProcess::fit(q, y, settings.gp, &model.summary);
   };
-  const auto fit_shape = [&](int r, const std::vector<std::vector<double>>& components,
+  const auto fit_shape = [&](int r, const std::vector<JointVector>& q,
+                             const std::vector<std::vector<double>>& components,
                              GpFitSummary& summary) -> Expected<GpHyperparameters> {
     if (!report(progress, {"GP mode " + std::to_string(r) + " shape",
                            map.gp_count() + static_cast<std::size_t>(r), total})) {
@@ -374,7 +478,7 @@ Expected<PostureMap> PostureMap::build(std::vector<ModalSample> samples,
     }
     GpOptions linear = settings.gp;
     linear.log_targets = false;
-    return GaussianProcess::fit_shared(map.q_, components, linear, &summary);
+    return GaussianProcess::fit_shared(q, components, linear, &summary);
   };
   auto fitted = map.make_gp_models(fit_parameter, fit_shape);
   if (cancelled) return fail("posture map: cancelled");
@@ -389,32 +493,42 @@ Expected<PostureMap> PostureMap::with_hyperparameters(
     const std::vector<GpHyperparameters>& shape_hyperparameters) {
   REDMILL_TRY(map, from_samples(std::move(samples), settings));
   if (settings.method != MapMethod::kGaussianProcess) return map;
-  const std::size_t needed = map.gp_count();
+  // Given for the samples' tracked modes: an oriented map's dropped ones are skipped.
+  const std::size_t tracked = map.oriented() ? map.tracked_modes_ : 0;
+  const std::size_t needed = map.oriented() ? 3 * tracked : map.gp_count();
   if (hyperparameters.size() != needed) {
     return fail("posture map: " + std::to_string(hyperparameters.size()) +
                 " GP hyperparameter sets; the samples' modes need " + std::to_string(needed));
   }
-  const std::size_t shapes = map.oriented() ? static_cast<std::size_t>(map.mode_count_[0]) : 0;
+  const auto slot = [&](int r) {
+    return map.oriented() ? static_cast<std::size_t>(map.kept_modes_[static_cast<std::size_t>(r)])
+                          : static_cast<std::size_t>(r);
+  };
+  const std::size_t shapes = tracked;
   if (!shape_hyperparameters.empty() && shape_hyperparameters.size() != shapes) {
     return fail("posture map: " + std::to_string(shape_hyperparameters.size()) +
                 " shape hyperparameter sets; the samples' oriented modes need " +
                 std::to_string(shapes));
   }
-  const auto given = [&](int, int, ModalParameter, const std::vector<double>& y, std::size_t index,
+  const auto given = [&](int d, int r, ModalParameter p, const std::vector<JointVector>& q,
+                         const std::vector<double>& y, std::size_t index,
                          GpParameterModel& model) -> Expected<GaussianProcess> {
     model.summary.message = "hyperparameters given";
     model.summary.converged = true;
-    return GaussianProcess::condition(map.q_, y, hyperparameters[index], settings.gp);
+    const std::size_t at =
+        d == 0 && map.oriented() ? 3 * slot(r) + static_cast<std::size_t>(p) : index;
+    return GaussianProcess::condition(q, y, hyperparameters[at], settings.gp);
   };
-  const auto given_shape = [&](int r, const std::vector<std::vector<double>>&,
+  const auto given_shape = [&](int r, const std::vector<JointVector>&,
+                               const std::vector<std::vector<double>>&,
                                GpFitSummary& summary) -> Expected<GpHyperparameters> {
     summary.converged = true;
     if (shape_hyperparameters.empty()) {
       summary.message = "the stiffness GP's hyperparameters (no shape hyperparameters given)";
-      return hyperparameters[static_cast<std::size_t>(3 * r + 2)];  // x list, mode r, k
+      return hyperparameters[3 * slot(r) + 2];  // x list, mode r, k
     }
     summary.message = "hyperparameters given";
-    return shape_hyperparameters[static_cast<std::size_t>(r)];
+    return shape_hyperparameters[slot(r)];
   };
   REDMILL_TRY(map.make_gp_models(given, given_shape));
   return map;
@@ -452,17 +566,28 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
     }
     out.nearest_distance_rad = best;
   }
+  // IDW weights over the samples that have mode r of direction d (sample indices of the map).
+  const auto weights_with = [&](int d, int r, const IdwWeights& all) {
+    const auto& with = carriers_[d][static_cast<std::size_t>(r)];
+    if (with.size() == samples_.size())
+      return all.sample.empty() ? idw_weights(q_, q, settings_.idw) : all;
+    IdwWeights some = idw_weights(carrier_q_[d][static_cast<std::size_t>(r)], q, settings_.idw);
+    for (auto& i : some.sample) i = with[static_cast<std::size_t>(i)];
+    some.nearest_sample = with[static_cast<std::size_t>(some.nearest_sample)];
+    return some;
+  };
   std::size_t model = 0;
   for (int d = 0; d < kDirections; ++d) {
     out.modes[d].resize(mode_count_[d]);
     for (int r = 0; r < mode_count_[d]; ++r) {
       PredictedMode& pm = out.modes[d][r];
       if (settings_.method == MapMethod::kIdw) {
+        const IdwWeights wr = holes_ ? weights_with(d, r, w) : w;
         double f = 0.0, zeta = 0.0, k = 0.0;
-        for (std::size_t i = 0; i < w.sample.size(); ++i) {
-          const double a = w.weight[i];
+        for (std::size_t i = 0; i < wr.sample.size(); ++i) {
+          const double a = wr.weight[i];
           if (a == 0.0) continue;
-          const Mode& m = samples_[w.sample[i]].modes[d][r];
+          const Mode& m = samples_[wr.sample[i]].modes[d][r];
           f += a * m.natural_frequency_hz;
           zeta += a * m.damping_ratio;
           k += a * m.stiffness_n_per_m;
@@ -500,12 +625,14 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
         settings_.method == MapMethod::kIdw || gp_shapes ? w : idw_weights(q_, q, settings_.idw);
     for (int r = 0; r < mode_count_[0]; ++r) {
       Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      const IdwWeights wr =
+          holes_ && !gp_shapes ? weights_with(0, r, shape_weights) : shape_weights;
       if (gp_shapes) {
         for (int c = 0; c < 3; ++c)
           u[c] = shape_gp_[static_cast<std::size_t>(r)][c].predict(q).mean;
       } else {
-        for (std::size_t i = 0; i < shape_weights.sample.size(); ++i) {
-          u += shape_weights.weight[i] * samples_[shape_weights.sample[i]].shapes[r];
+        for (std::size_t i = 0; i < wr.sample.size(); ++i) {
+          u += wr.weight[i] * samples_[wr.sample[i]].shapes[r];
         }
       }
       // Tracked shapes are sign-aligned, so their weighted sum only shrinks where neighbours'
@@ -515,8 +642,21 @@ MapPrediction PostureMap::predict(const JointVector& q) const {
                                ": the samples' shapes disagree near this posture (weighted sum " +
                                format_number(u.norm(), "%.2f") + " of unit shapes)");
       }
-      out.shapes.push_back(u.norm() > 0.0 ? Eigen::Vector3d(u.normalized())
-                                          : samples_[out.nearest_sample].shapes[r]);
+      if (!(u.norm() > 0.0)) {
+        // The nearest sample that has the mode.
+        const IdwWeights nearest = weights_with(0, r, IdwWeights{});
+        u = samples_[static_cast<std::size_t>(nearest.nearest_sample)].shapes[r];
+      }
+      out.shapes.push_back(u.normalized());
+      if (!samples_[static_cast<std::size_t>(out.nearest_sample)].has_mode(
+              static_cast<std::size_t>(r))) {
+        out.missing_at_nearest.push_back(r);
+        out.warnings.push_back(mode_label(samples_, 0, r) + " is not in the nearest sample, " +
+                               sample_name(samples_, static_cast<std::size_t>(out.nearest_sample)) +
+                               ": predicted from the " +
+                               std::to_string(carriers_[0][static_cast<std::size_t>(r)].size()) +
+                               " samples that have it");
+      }
     }
   }
   if (out.nearest_distance_rad > far_distance_) {
@@ -558,11 +698,13 @@ Expected<std::vector<ModalSample>> oriented_samples(const Campaign& campaign,
   }
   if (samples.empty()) return fail("campaign: no posture has modes with shapes");
   REDMILL_TRY(tracked, track_modes(q, tracked_sets, names));
+  const bool complete = tracked.complete();
   for (std::size_t s = 0; s < samples.size(); ++s) {
     for (const auto& m : tracked.sets[s]) {
       samples[s].modes[0].push_back(m.mode);
       samples[s].shapes.push_back(m.shape);
     }
+    if (!complete) samples[s].present = tracked.present[s];
   }
   return samples;
 }
@@ -617,7 +759,14 @@ std::vector<ParameterError> prediction_errors(
         e.mode = static_cast<int>(r);
         e.parameter = p;
         double sum = 0.0;
+        int count = 0;
         for (int i = 0; i < n; ++i) {
+          // A hole of the sample, or a mode its fold could not predict.
+          if (!samples[i].has_mode(r) && d == 0) continue;
+          if (predictions[i][d].size() <= r || !(predictions[i][d][r].natural_frequency_hz > 0.0)) {
+            continue;
+          }
+          ++count;
           const double truth = value_of(samples[i].modes[d][r], p);
           const double pred = value_of(predictions[i][d][r], p);
           const double rel =
@@ -628,7 +777,8 @@ std::vector<ParameterError> prediction_errors(
             e.worst_sample = i;
           }
         }
-        e.rms_relative = std::sqrt(sum / n);
+        if (count == 0) continue;  // nothing to compare
+        e.rms_relative = std::sqrt(sum / count);
         errors.push_back(e);
       }
     }
@@ -687,7 +837,10 @@ Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& s
       if (fold_of[i] == f) {
         held.push_back(i);
       } else {
-        train.push_back(samples[i]);
+        train.push_back(full->samples()[static_cast<std::size_t>(i)]);
+        // In the full map's tracked layout: every fold predicts the same modes.
+        auto& present = train.back().present;
+        if (full->oriented() && present.empty()) present.assign(train.back().modes[0].size(), true);
       }
     }
     if (static_cast<int>(train.size()) < minimum_samples(settings.method)) {
@@ -703,13 +856,22 @@ Expected<CrossValidationResult> cross_validate(const std::vector<ModalSample>& s
     for (int i : held) {
       const MapPrediction p = map->predict(samples[i].q_rad);
       for (int d = 0; d < kDirections; ++d) {
+        if (d == 0 && map->oriented()) {
+          // The fold's modes are the full map's, but for those it had too rarely.
+          auto& modes = result.predictions[i][0];
+          modes.assign(static_cast<std::size_t>(full->modes_in(0)), Mode{});
+          for (std::size_t k = 0; k < p.modes[0].size(); ++k) {
+            modes[static_cast<std::size_t>(map->kept_modes()[k])] = p.modes[0][k].mode;
+          }
+          continue;
+        }
         for (const auto& pm : p.modes[d]) result.predictions[i][d].push_back(pm.mode);
       }
     }
   }
   report(progress, {"cross-validation done", static_cast<std::size_t>(folds),
                     static_cast<std::size_t>(folds)});
-  result.errors = prediction_errors(samples, result.predictions);
+  result.errors = prediction_errors(full->samples(), result.predictions);
   return result;
 }
 

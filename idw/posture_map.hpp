@@ -44,7 +44,15 @@ struct ModalSample {
   // tracks them across postures (idw/mode_tracking.hpp): modes[0][r] is the same physical mode
   // in every sample, with shapes sign-aligned between neighbours.
   std::vector<Eigen::Vector3d> shapes;
+  // Oriented samples in a map's tracked layout: per tracked mode, whether this posture has it (a
+  // posture that lost a weak mode, or one outside its band); empty = every mode. A mode it lacks
+  // is a hole: modes[0][r] = Mode{} and shapes[r] = 0, never used. Samples that come with masks
+  // are taken as tracked (a map's own samples, a map file's); without them a map tracks them.
+  std::vector<bool> present;
   bool oriented() const { return !shapes.empty(); }
+  bool has_mode(std::size_t r) const {
+    return present.empty() || (r < present.size() && present[r]);
+  }
 };
 
 struct MapSettings {
@@ -55,6 +63,9 @@ struct MapSettings {
   // the larger of twice the largest nearest-neighbour distance among the samples and the longest
   // edge of their minimum spanning tree.
   double far_distance_rad = 0.0;
+  // Oriented map: a tracked mode in fewer samples than this, or than GaussianProcess::kMinSamples,
+  // is dropped with a note (both methods, so that every method of a choice has the same modes).
+  int min_mode_samples = 0;
 
   Expected<void> validate() const;
 };
@@ -83,6 +94,9 @@ struct MapPrediction {
   bool far = false;  // nearest_distance_rad > the map's far distance
   // GP only: the largest predictive std relative to the predicted value, over every parameter.
   double max_relative_std = 0.0;
+  // Oriented map: the modes the nearest sample lacks (predicted from the samples that have them,
+  // farther away), by index.
+  std::vector<int> missing_at_nearest;
   std::vector<std::string> warnings;
 };
 
@@ -124,6 +138,14 @@ class PostureMap {
   int modes_in(int direction) const { return mode_count_[direction]; }
   // Oriented map (samples with shapes): the modes' tracking across the samples.
   bool oriented() const { return !samples_.empty() && samples_.front().oriented(); }
+  // The samples that have mode r of direction d (every sample, but for an oriented map's holes).
+  const std::vector<int>& samples_with_mode(int direction, int mode) const {
+    return carriers_[direction][static_cast<std::size_t>(mode)];
+  }
+  // Oriented map: for each of its modes, the index of the tracked mode it is in the samples the
+  // map was given (tracked modes in too few samples are dropped), and one note per dropped mode.
+  const std::vector<int>& kept_modes() const { return kept_modes_; }
+  const std::vector<std::string>& notes() const { return notes_; }
   double tracking_worst_mac() const { return tracking_worst_mac_; }
   const std::vector<std::string>& tracking_ambiguities() const { return tracking_ambiguities_; }
   // The smallest and largest angle of each joint over the samples, rad (no wrapping).
@@ -136,16 +158,18 @@ class PostureMap {
  private:
   // One GP of the map (direction d, mode r, parameter p, its targets); `index` counts the GPs in
   // the stored order. Fills model.gp (and may set model.summary).
+  // `q` are the joint vectors of the samples that have the mode.
   using GpMaker = std::function<Expected<GaussianProcess>(
-      int d, int r, ModalParameter p, const std::vector<double>& targets, std::size_t index,
-      GpParameterModel& model)>;
+      int d, int r, ModalParameter p, const std::vector<JointVector>& q,
+      const std::vector<double>& targets, std::size_t index, GpParameterModel& model)>;
   // The checks and the non-GP state shared by build() and with_hyperparameters(): validated
   // settings and samples, the joint vectors and the far distance.
   static Expected<PostureMap> from_samples(std::vector<ModalSample> samples,
                                            const MapSettings& settings);
   // The hyperparameters of oriented mode r's shape from its components' targets (x, y, z).
   using ShapeHyperMaker = std::function<Expected<GpHyperparameters>(
-      int r, const std::vector<std::vector<double>>& components, GpFitSummary& summary)>;
+      int r, const std::vector<JointVector>& q, const std::vector<std::vector<double>>& components,
+      GpFitSummary& summary)>;
   std::size_t gp_count() const;  // 3 parameters per mode and direction
   // Makes every GP in the stored order, then an oriented map's shape GPs; a failure names the
   // direction, mode and parameter.
@@ -162,6 +186,13 @@ class PostureMap {
   std::vector<std::array<GaussianProcess, 3>> shape_gp_;
   std::vector<GpHyperparameters> shape_hyper_;
   std::vector<GpFitSummary> shape_fit_;
+  // Per direction and mode, the samples that have it (ascending), and their joint vectors.
+  std::array<std::vector<std::vector<int>>, kDirections> carriers_;
+  std::array<std::vector<std::vector<JointVector>>, kDirections> carrier_q_;
+  bool holes_ = false;  // some sample lacks some mode
+  std::vector<int> kept_modes_;
+  std::size_t tracked_modes_ = 0;  // oriented: the tracked modes before any was dropped
+  std::vector<std::string> notes_;
   MapRecord record_;
   double tracking_worst_mac_ = 1.0;
   std::vector<std::string> tracking_ambiguities_;
@@ -208,12 +239,14 @@ struct CrossValidationResult {
   int folds = 0;  // number of folds run (n for leave-one-out)
   int samples = 0;
   std::vector<ParameterError> errors;  // direction, mode, parameter (f, zeta, k, m)
-  // Held-out predictions, [sample][direction][mode].
+  // Held-out predictions, [sample][direction][mode]; Mode{} (f = 0) where none was made (a mode
+  // the training samples of the fold had too rarely).
   std::vector<std::array<std::vector<Mode>, kDirections>> predictions;
 };
 
-// The errors of held-out predictions ([sample][direction][mode], every sample's mode counts)
-// against the samples, per direction, mode and parameter (f, zeta, k, m).
+// The errors of held-out predictions ([sample][direction][mode]) against the samples, per
+// direction, mode and parameter (f, zeta, k, m), over the samples that have the mode and got a
+// prediction of it (f > 0).
 std::vector<ParameterError> prediction_errors(
     const std::vector<ModalSample>& samples,
     const std::vector<std::array<std::vector<Mode>, kDirections>>& predictions);

@@ -72,7 +72,7 @@ void setup_build(CLI::App& map) {
   struct Args {
     std::string campaign, out, method = "auto", joint_weights, kernel = "matern52", robot;
     double power = 1.0, far_distance_deg = 0.0;
-    int neighbours = 0, restarts = 3;
+    int neighbours = 0, restarts = 3, min_mode_samples = 0;
     bool no_wrap = false, gp_linear = false, use_ground_truth = false, allow_large = false;
   };
   auto a = std::make_shared<Args>();
@@ -103,6 +103,11 @@ void setup_build(CLI::App& map) {
   cmd->add_option("--gp-restarts", a->restarts, "GP hyperparameter fit restarts")
       ->check(finite_in(1.0, 1e9))
       ->capture_default_str();
+  cmd->add_option("--min-mode-samples", a->min_mode_samples,
+                  "Oriented map: drop a tracked mode found in fewer postures than this (at least "
+                  "3, the GP's minimum; 0 = that)")
+      ->check(finite_in(0.0, 1e9))
+      ->capture_default_str();
   cmd->add_flag("--use-ground-truth", a->use_ground_truth,
                 "Use the campaign's ground-truth modes (synthetic campaigns)");
   add_allow_large_flag(cmd, a->allow_large);
@@ -120,6 +125,7 @@ void setup_build(CLI::App& map) {
       for (int j = 0; j < kJoints; ++j) settings.idw.metric.joint_weights[j] = w[j];
     }
     settings.far_distance_rad = a->far_distance_deg * kRadPerDeg;
+    settings.min_mode_samples = a->min_mode_samples;
     auto kernel = parse_gp_kernel(a->kernel);
     if (!kernel) throw CommandError("--kernel: " + kernel.error().message);
     settings.gp.kernel = *kernel;
@@ -176,7 +182,20 @@ void setup_build(CLI::App& map) {
       for (const auto& line : built->tracking_ambiguities()) {
         std::cerr << "redmill: warning: " << line << '\n';
       }
+      summary["dropped_modes"] = built->notes();
+      for (const auto& line : built->notes()) std::cerr << "redmill: note: " << line << '\n';
     }
+    // How many samples carry each mode (an oriented map's postures may lack some).
+    nlohmann::json carried = nlohmann::json::array();
+    for (int d = 0; d < 2; ++d) {
+      for (int r = 0; r < built->modes_in(d); ++r) {
+        carried.push_back({{"direction", direction_name(*built, d)},
+                           {"mode", r},
+                           {"mode_label", mode_label(built->samples(), d, r)},
+                           {"samples", built->samples_with_mode(d, r).size()}});
+      }
+    }
+    summary["mode_samples"] = carried;
     if (settings.method == MapMethod::kIdw) {
       summary["idw_power"] = settings.idw.power;
       summary["idw_neighbours"] = settings.idw.neighbours;
@@ -267,6 +286,7 @@ void setup_predict(CLI::App& map) {
     if (gp) j["max_relative_std"] = p.max_relative_std;
     j["mode_model"] = map.oriented() ? "oriented" : "per_direction";
     j["oriented_modes"] = oriented;
+    j["modes_missing_at_nearest"] = p.missing_at_nearest;
     std::vector<Mode> tool_tip[2];
     for (int d = 0; d < 2 && !map.oriented(); ++d) {
       for (const auto& pm : p.modes[d]) tool_tip[d].push_back(pm.mode);
