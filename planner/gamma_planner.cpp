@@ -165,6 +165,7 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
                                            reach.relative_sd > options.max_map_relative_sd);
     candidate.sample_box_excess_rad = reach.sample_box_excess_rad;
     candidate.outside_sample_box = reach.sample_box_excess_rad > options.sample_box_margin_rad;
+    candidate.map_modes_missing = reach.modes_missing_at_nearest;
   }
   if (!modes->x.empty()) {
     candidate.stiffness_n_per_m[0] = modes->x.front().stiffness_n_per_m;
@@ -755,11 +756,18 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
       point.removed[static_cast<int>(row[g].reason)] += row[g].feasible() ? 0 : 1;
       plan.extrapolated_nodes += row[g].extrapolated ? 1 : 0;
       plan.outside_sample_box_nodes += row[g].outside_sample_box ? 1 : 0;
+      plan.missing_mode_nodes += row[g].map_modes_missing > 0 ? 1 : 0;
       plan.low_probability_nodes += row[g].reason == Constraint::kUnstable && row[g].stable ? 1 : 0;
       if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
     }
     point.per_point_best = per_point_best(row);
     if (point.per_point_best < 0) failures.push_back(describe_removed(inputs.path[p], row));
+  }
+  if (plan.missing_mode_nodes > 0) {
+    plan.notes.push_back(std::to_string(plan.missing_mode_nodes) +
+                         " nodes: a mode of the map is missing at their nearest sample (a campaign "
+                         "posture that lost it); it is predicted there from the samples that have "
+                         "it, farther away (map predict names it)");
   }
   if (!failures.empty()) {
     std::ostringstream out;

@@ -83,6 +83,9 @@ struct MapReach {
   // its joints is below the samples' smallest or above their largest angle of that joint (rad,
   // no wrapping); 0 inside the box.
   double sample_box_excess_rad = 0.0;
+  // Oriented map: how many of its modes the nearest sample lacks (a posture of the campaign that
+  // lost them; they come from samples farther away).
+  int modes_missing_at_nearest = 0;
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
 
@@ -205,6 +208,7 @@ struct GammaCandidate {
   // GammaSearchOptions::sample_box_margin_rad.
   double sample_box_excess_rad = std::numeric_limits<double>::quiet_NaN();
   bool outside_sample_box = false;
+  int map_modes_missing = 0;  // MapReach::modes_missing_at_nearest
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for
@@ -292,6 +296,9 @@ struct GammaPlan {
   // Nodes outside the map's sampled joint box (GammaCandidate::outside_sample_box), and those of
   // them whose stability probability was capped (GammaSearchOptions::sample_box_margin_rad).
   int outside_sample_box_nodes = 0;
+  // Nodes where some mode of the map is missing at the nearest sample (GammaCandidate::
+  // map_modes_missing > 0): predicted there from samples farther away.
+  int missing_mode_nodes = 0;
   int capped_probability_nodes = 0;
   SweepStats sweep;
 

@@ -106,6 +106,7 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.extrapolated);
   out.put(c.sample_box_excess_rad);
   out.put(c.outside_sample_box);
+  out.put(c.map_modes_missing);
   out.put(c.spectral_radius_mean);
   out.put(c.stability_probability);
   out.put(c.objective_mean);
@@ -138,6 +139,7 @@ void get(ByteReader& in, GammaCandidate& c) {
   in.get(c.extrapolated);
   in.get(c.sample_box_excess_rad);
   in.get(c.outside_sample_box);
+  in.get(c.map_modes_missing);
   in.get(c.spectral_radius_mean);
   in.get(c.stability_probability);
   in.get(c.objective_mean);
@@ -178,6 +180,7 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   out.put(plan.uncertainty);
   out.put(plan.low_probability_nodes);
   out.put(plan.outside_sample_box_nodes);
+  out.put(plan.missing_mode_nodes);
   out.put(plan.capped_probability_nodes);
   out.put(plan.sweep);
 }
@@ -207,6 +210,7 @@ void get(ByteReader& in, GammaPlan& plan) {
   in.get(plan.uncertainty);
   in.get(plan.low_probability_nodes);
   in.get(plan.outside_sample_box_nodes);
+  in.get(plan.missing_mode_nodes);
   in.get(plan.capped_probability_nodes);
   in.get(plan.sweep);
 }

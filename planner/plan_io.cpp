@@ -190,6 +190,7 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["low_probability_nodes"] = plan.low_probability_nodes;
   root["sample_box_margin_deg"] = rad_to_deg(options.sample_box_margin_rad);
   root["outside_sample_box_nodes"] = plan.outside_sample_box_nodes;
+  root["missing_mode_nodes"] = plan.missing_mode_nodes;
   root["capped_probability_nodes"] = plan.capped_probability_nodes;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;

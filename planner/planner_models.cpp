@@ -36,6 +36,7 @@ ReachAtPosture reach_from_map(const idw::PostureMap& map) {
         std::max(0.0, std::max((low - q).maxCoeff(), (q - high).maxCoeff()));
     reach.nearest_sample_distance_rad = prediction.nearest_distance_rad;
     reach.far = prediction.far;
+    reach.modes_missing_at_nearest = static_cast<int>(prediction.missing_at_nearest.size());
     if (map.settings().method == idw::MapMethod::kGaussianProcess) {
       reach.relative_sd = prediction.max_relative_std;
     }

@@ -3,6 +3,8 @@
 // (GammaSearchOptions::extrapolation, planner_models.hpp reach_from_map).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "cellsim/paper_cell.hpp"
@@ -165,6 +167,90 @@ TEST(MapReach, ANodeSixtyDegreesFromEverySampleIsRefusedOrFlagged) {
     EXPECT_NE(summary.find("\"extrapolated_nodes\": " + std::to_string(plan->extrapolated_nodes)),
               std::string::npos);
   }
+}
+
+// An oriented map whose postures lost a mode (idw posture_map.hpp ModalSample::present): the
+// nodes whose nearest sample lacks one are counted (summary.json missing_mode_nodes) and a note
+// says so; the mode is still in their model (interpolated from the samples that have it).
+TEST(MapReach, NodesWhoseNearestSampleLostAModeAreCounted) {
+  const auto cell = cellsim::paper_cell();
+  std::vector<double> gammas;
+  for (int g = -40; g <= 40; g += 10) gammas.push_back(deg_to_rad(g));
+  auto q = cellsim::joint_path(cell, cell.points[0], gammas);
+  ASSERT_TRUE(q.has_value());
+  std::vector<idw::ModalSample> samples;
+  for (std::size_t i = 0; i < q->size(); ++i) {
+    idw::ModalSample s;
+    s.posture_index = static_cast<int>(i);
+    s.q_rad = (*q)[i];
+    auto modes = cellsim::oriented_ground_truth_modes(cell, (*q)[i]);
+    // The stiffest mode not identified at gamma = 0 and 10 deg.
+    const bool lost = i == 4 || i == 5;
+    const auto stiffest =
+        std::max_element(modes.begin(), modes.end(), [](const auto& a, const auto& b) {
+          return a.mode.stiffness_n_per_m < b.mode.stiffness_n_per_m;
+        });
+    if (lost) modes.erase(stiffest);
+    for (const auto& m : modes) {
+      s.modes[0].push_back(m.mode);
+      s.shapes.push_back(m.shape);
+    }
+    samples.push_back(s);
+  }
+  const std::size_t modes_per_posture = samples[0].modes[0].size();
+  auto map = idw::PostureMap::build(samples, idw::MapSettings{});
+  ASSERT_TRUE(map.has_value()) << map.error().message;
+  ASSERT_EQ(map->modes_in(0), static_cast<int>(modes_per_posture));
+
+  PlannerInputs inputs;
+  inputs.robot = &cell.robot;
+  ClPoint point;
+  point.id = 1;
+  point.position_m = cell.points[0].position_m;
+  point.axis = Eigen::Vector3d::UnitZ();
+  inputs.path = {point};
+  inputs.job.tool.teeth = 3;
+  inputs.job.tool.diameter_m = 6e-3;
+  inputs.job.coefficients.kt_n_per_m2 = 1661.8e6;
+  inputs.job.coefficients.kr_n_per_m2 = 1240.8e6;
+  inputs.job.cut.milling = stability::MillingKind::kSlot;
+  inputs.job.cut.radial_immersion = 1.0;
+  inputs.job.cut.spindle_rpm = 5000.0;
+  inputs.job.cut.axial_depth_m = 0.2e-3;
+  inputs.job.cut.feed_per_tooth_m = 8e-6;
+  std::size_t fewest_modes = 99;
+  const ModesAtPosture modes = modes_from_map(*map);
+  inputs.modes = [&](const robot::JointVector& at) {
+    auto m = modes(at);
+    if (m) fewest_modes = std::min(fewest_modes, m->oriented.size());
+    return m;
+  };
+  inputs.reach = reach_from_map(*map);
+  inputs.response = [] {
+    return [](const stability::MillingJob&) -> Expected<ResponseMetrics> {
+      ResponseMetrics metrics;
+      metrics.dri = metrics.dri_um = 1.0;
+      return metrics;
+    };
+  };
+  GammaSearchOptions options;
+  options.gamma_min_rad = deg_to_rad(-40.0);
+  options.gamma_max_rad = deg_to_rad(40.0);
+  options.gamma_step_rad = deg_to_rad(10.0);
+  options.smooth = false;
+  options.threads = 1;
+  auto plan = plan_gamma(inputs, options);
+  ASSERT_TRUE(plan.has_value()) << plan.error().message;
+  for (const auto& c : plan->candidates[0]) {
+    const int g = static_cast<int>(std::lround(rad_to_deg(c.gamma_rad)));
+    EXPECT_EQ(c.map_modes_missing, g == 0 || g == 10 ? 1 : 0) << g;
+  }
+  EXPECT_EQ(plan->missing_mode_nodes, 2);
+  EXPECT_EQ(fewest_modes, modes_per_posture);  // no node lost the mode
+  const std::string summary = summary_json(*plan, inputs.path, options);
+  EXPECT_NE(summary.find("\"missing_mode_nodes\": 2"), std::string::npos);
+  EXPECT_NE(summary.find("2 nodes: a mode of the map is missing at their nearest sample"),
+            std::string::npos);
 }
 
 TEST(MapReach, ExtrapolationKeyValues) {
