@@ -5,7 +5,8 @@
 //
 // "default" is fit_modes with the library's defaults (an LSFD per order for the residue
 // criterion, solved from its partial-fraction Gram matrix: fitting/internal/lsfd_gram.hpp);
-// "reference" the previous algorithms, kept as options: the LSCE Hankel matrix factored by
+// "reference" the previous algorithms, kept as options: the polynomial roots of every order from
+// the companion matrix's Schur form, the LSCE Hankel matrix factored by
 // Householder QR and the LSFD per order from scratch (a QR of the basis over every bin);
 // "model residues" the estimator's own residues (residue_source = kModel, not the default).
 // Before the benchmarks, the program times the whole fits these ways in this process and prints
@@ -47,6 +48,7 @@ PoleSweepOptions thirty_orders(PoleMethod method, bool reference = false) {
   o.max_order = 60;
   o.order_step = 2;  // 2, 4, ..., 60: 30 orders
   o.lsce_gram = !reference;
+  o.warm_started_roots = !reference;
   o.model_residues = !reference;
   return o;
 }

@@ -10,6 +10,7 @@
 #include <Eigen/QR>
 #include <unsupported/Eigen/FFT>
 
+#include "fitting/internal/polynomial_roots.hpp"
 #include "modal/constants.hpp"
 
 namespace redmill::fitting {
@@ -228,10 +229,15 @@ Expected<PoleSweep> lsce(const FrfBand& band, const PoleSweepOptions& options) {
   PoleSweep sweep;
   sweep.method = PoleMethod::kLsce;
   sweep.dt_s = dt;
+  Eigen::VectorXcd z;
   for (int n = options.min_order; n <= n_max; n += options.order_step) {
     const Eigen::VectorXcd a =
         r_factor.topLeftCorner(n, n).triangularView<Eigen::Upper>().solve(-r_factor.col(n).head(n));
-    const Eigen::VectorXcd z = monic_roots(a);
+    const Eigen::VectorXcd previous = z;
+    if (!options.warm_started_roots || previous.size() == 0 ||
+        !internal::aberth_roots(a, previous, z)) {
+      z = monic_roots(a);
+    }
     std::vector<Pole> all;
     for (Eigen::Index i = 0; i < z.size(); ++i) {
       std::complex<double> s = std::log(z(i)) / dt;
@@ -295,6 +301,7 @@ Expected<PoleSweep> lscf(const FrfBand& band, const PoleSweepOptions& options) {
   sweep.method = PoleMethod::kLscf;
   sweep.dt_s = dt;
   std::vector<Eigen::MatrixXd> sn(static_cast<std::size_t>(m));
+  Eigen::VectorXcd x;
   for (int n = options.min_order; n <= n_max; n += options.order_step) {
     const int size = n + 1;
     Eigen::MatrixXd rn(size, size);
@@ -316,7 +323,11 @@ Expected<PoleSweep> lscf(const FrfBand& band, const PoleSweepOptions& options) {
       reduced += tn - s_o.transpose() * r_inv.solve(s_o);
     }
     const Eigen::VectorXd a = reduced.topLeftCorner(n, n).ldlt().solve(-reduced.col(n).head(n));
-    const Eigen::VectorXcd x = real_monic_roots(a);
+    const Eigen::VectorXcd previous = x;
+    if (!options.warm_started_roots || previous.size() == 0 ||
+        !internal::aberth_roots(a.cast<std::complex<double>>(), previous, x)) {
+      x = real_monic_roots(a);
+    }
     std::vector<Pole> all;
     for (Eigen::Index i = 0; i < x.size(); ++i) all.push_back(Pole{-std::log(x(i)) / dt});
     Eigen::MatrixXcd residues;

@@ -47,6 +47,11 @@ struct PoleSweepOptions {
   // Hankel matrix itself when the Gram matrix is numerically singular (noise-free data). false:
   // always the QR (the reference, kept for the benchmark).
   bool lsce_gram = true;
+  // Each order's polynomial roots (LSCE and LSCF) by Aberth-Ehrlich iteration started from the
+  // previous order's roots (O(n^2) per sweep over the roots), falling back to the companion
+  // matrix's Schur form where it does not converge. false: the Schur form at every order (the
+  // reference, kept for the benchmark and the tests).
+  bool warm_started_roots = true;
 
   Expected<void> validate() const;  // names the field and value at fault
 };
