@@ -81,27 +81,7 @@ TEST(PolynomialRoots, AberthReportsWhatItCannotSolve) {
   EXPECT_FALSE(internal::aberth_roots(coefficients_of(triple), Eigen::VectorXcd(), found, 3));
 }
 
-struct Case {
-  const char* name;
-  std::vector<Frf> frfs;
-  double window_sigma = 0.0;
-};
-
-std::vector<Case> cases() {
-  std::vector<Case> out;
-  out.push_back(
-      {"one FRF",
-       {testing::make_frf(testing::kTwoModes, FrfForm::kReceptance, 0.5, 0.5, 2000, 1e-3, 3)}});
-  out.push_back(
-      {"one FRF, window",
-       {testing::make_frf(testing::kTwoModes, FrfForm::kReceptance, 0.5, 0.5, 2000, 1e-3, 4, 6.0)},
-       6.0});
-  out.push_back({"coupled 2x2",
-                 testing::make_coupled_frfs(testing::kTwoModes,
-                                            {std::numbers::pi / 6.0, 2.0 * std::numbers::pi / 3.0},
-                                            0.5, 0.5, 2000, 1e-3, 5)});
-  return out;
-}
+using Case = testing::SweepCase;
 
 PoleSweepOptions thirty_orders(PoleMethod method, bool warm) {
   PoleSweepOptions o;
@@ -112,7 +92,7 @@ PoleSweepOptions thirty_orders(PoleMethod method, bool warm) {
 }
 
 TEST(PolynomialRoots, WarmStartedSweepsGiveTheSchurFormsPolesOnEveryOrder) {
-  for (const Case& c : cases()) {
+  for (const Case& c : testing::sweep_cases(2000)) {
     auto band = select_band(c.frfs, 0.0, 0.0);
     ASSERT_TRUE(band) << band.error().message;
     band->exp_window_decay_per_s = c.window_sigma;

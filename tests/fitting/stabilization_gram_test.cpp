@@ -25,27 +25,7 @@ PoleSweepOptions twenty_orders(PoleMethod method) {
   return o;
 }
 
-struct Case {
-  const char* name;
-  std::vector<Frf> frfs;
-  double window_sigma = 0.0;
-};
-
-std::vector<Case> cases() {
-  std::vector<Case> out;
-  out.push_back(
-      {"one FRF",
-       {testing::make_frf(testing::kTwoModes, FrfForm::kReceptance, 0.5, 0.5, 1200, 1e-3, 3)}});
-  out.push_back(
-      {"one FRF, window",
-       {testing::make_frf(testing::kTwoModes, FrfForm::kReceptance, 0.5, 0.5, 1200, 1e-3, 4, 6.0)},
-       6.0});
-  out.push_back({"coupled 2x2",
-                 testing::make_coupled_frfs(testing::kTwoModes,
-                                            {std::numbers::pi / 6.0, 2.0 * std::numbers::pi / 3.0},
-                                            0.5, 0.5, 1200, 1e-3, 5)});
-  return out;
-}
+using Case = testing::SweepCase;
 
 FrfBand band_of(const Case& c) {
   auto band = select_band(c.frfs, 0.0, 0.0);
@@ -55,7 +35,7 @@ FrfBand band_of(const Case& c) {
 }
 
 TEST(LsfdGram, ResiduesEqualTheQrOnesOnEveryOrder) {
-  for (const Case& c : cases()) {
+  for (const Case& c : testing::sweep_cases(1200)) {
     const FrfBand band = band_of(c);
     for (PoleMethod method : {PoleMethod::kLsce, PoleMethod::kLscf}) {
       const auto sweep = estimate_poles(band, twenty_orders(method));
@@ -107,7 +87,7 @@ TEST(LsfdGram, OtherFormsAndWeightingAreLeftToTheQr) {
 }
 
 TEST(Stabilization, FastDiagramEqualsTheStraightforwardOne) {
-  for (const Case& c : cases()) {
+  for (const Case& c : testing::sweep_cases(1200)) {
     const FrfBand band = band_of(c);
     for (PoleMethod method : {PoleMethod::kLsce, PoleMethod::kLscf}) {
       const auto sweep = estimate_poles(band, twenty_orders(method));

@@ -82,4 +82,25 @@ inline std::vector<Frf> make_coupled_frfs(const std::vector<TrueMode>& modes,
   return out;
 }
 
+// The FRF sets the pole-sweep comparisons run on: one FRF, one FRF with an exponential window,
+// and the coupled 2x2 set (shapes at 30 and 120 deg), `bins` bins of 0.5 Hz, 0.1 % noise.
+struct SweepCase {
+  const char* name;
+  std::vector<Frf> frfs;
+  double window_sigma = 0.0;  // the window's decay rate, 1/s
+};
+
+inline std::vector<SweepCase> sweep_cases(int bins) {
+  std::vector<SweepCase> out;
+  out.push_back({"one FRF", {make_frf(kTwoModes, FrfForm::kReceptance, 0.5, 0.5, bins, 1e-3, 3)}});
+  out.push_back({"one FRF, window",
+                 {make_frf(kTwoModes, FrfForm::kReceptance, 0.5, 0.5, bins, 1e-3, 4, 6.0)},
+                 6.0});
+  out.push_back(
+      {"coupled 2x2",
+       make_coupled_frfs(kTwoModes, {std::numbers::pi / 6.0, 2.0 * std::numbers::pi / 3.0}, 0.5,
+                         0.5, bins, 1e-3, 5)});
+  return out;
+}
+
 }  // namespace redmill::fitting::testing
