@@ -41,6 +41,28 @@ std::vector<ModalSample> smooth_samples(int n, unsigned seed) {
   return out;
 }
 
+// The analytic gradient of gp_negative_log_likelihood at theta against central differences.
+void expect_gradient_matches_finite_differences(const std::vector<JointVector>& x,
+                                                const Eigen::MatrixXd& y, GpKernel kernel,
+                                                bool wrap,
+                                                const Eigen::Matrix<double, 8, 1>& theta) {
+  double value = 0.0;
+  Eigen::Matrix<double, 8, 1> gradient;
+  ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, theta, &value, &gradient));
+  for (int p = 0; p < 8; ++p) {
+    const double h = 1e-6;
+    Eigen::Matrix<double, 8, 1> tp = theta, tm = theta;
+    tp[p] += h;
+    tm[p] -= h;
+    double vp = 0, vm = 0;
+    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, tp, &vp, nullptr));
+    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, tm, &vm, nullptr));
+    const double numeric = (vp - vm) / (2 * h);
+    EXPECT_NEAR(gradient[p], numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+        << to_string(kernel) << " wrap " << wrap << " outputs " << y.cols() << " parameter " << p;
+  }
+}
+
 TEST(GpLikelihood, AnalyticGradientMatchesFiniteDifferences) {
   const auto samples = smooth_samples(12, 2);
   std::vector<JointVector> x;
@@ -53,21 +75,7 @@ TEST(GpLikelihood, AnalyticGradientMatchesFiniteDifferences) {
     for (bool wrap : {true, false}) {
       Eigen::Matrix<double, 8, 1> theta;
       theta << -1.0, 0.2, -0.3, 0.4, -0.2, 0.1, 0.3, -2.0;
-      double value = 0.0;
-      Eigen::Matrix<double, 8, 1> gradient;
-      ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, theta, &value, &gradient));
-      for (int p = 0; p < 8; ++p) {
-        const double h = 1e-6;
-        Eigen::Matrix<double, 8, 1> tp = theta, tm = theta;
-        tp[p] += h;
-        tm[p] -= h;
-        double vp = 0, vm = 0;
-        ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, tp, &vp, nullptr));
-        ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, wrap, 1e-4, tm, &vm, nullptr));
-        const double numeric = (vp - vm) / (2 * h);
-        EXPECT_NEAR(gradient[p], numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
-            << to_string(kernel) << " wrap " << wrap << " parameter " << p;
-      }
+      expect_gradient_matches_finite_differences(x, y, kernel, wrap, theta);
     }
   }
 }
@@ -94,16 +102,8 @@ TEST(GpLikelihood, SeveralOutputsAddAndKeepAnExactGradient) {
   EXPECT_NEAR(both, first + second, 1e-10 * std::abs(both));
   for (int p = 0; p < 8; ++p) {
     EXPECT_NEAR(gradient[p], g0[p] + g1[p], 1e-9 * std::max(1.0, std::abs(gradient[p])));
-    const double h = 1e-6;
-    Eigen::Matrix<double, 8, 1> tp = theta, tm = theta;
-    tp[p] += h;
-    tm[p] -= h;
-    double vp = 0, vm = 0;
-    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, true, 1e-4, tp, &vp, nullptr));
-    ASSERT_TRUE(gp_negative_log_likelihood(x, y, kernel, true, 1e-4, tm, &vm, nullptr));
-    const double numeric = (vp - vm) / (2 * h);
-    EXPECT_NEAR(gradient[p], numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << p;
   }
+  expect_gradient_matches_finite_differences(x, y, kernel, true, theta);
 }
 
 // A shared fit of one output is the single-output fit; outputs of different scale share it.
