@@ -1,6 +1,7 @@
 #pragma once
 // What the planner benches share: the paper's cut and the synthetic cell's ground-truth samples
-// at its 15 points x gamma -40..40 by 10 (kinematics by the planner).
+// at its 15 points x gamma -40..40 by 10 (kinematics by the planner): per direction on the
+// diagonal cell, modes with shapes on the oriented one.
 #include <vector>
 
 #include "cellsim/paper_cell.hpp"
@@ -36,8 +37,15 @@ inline std::vector<idw::ModalSample> ground_truth_samples(const cellsim::PaperCe
       if (!c.has_q) continue;
       idw::ModalSample sample;
       for (int j = 0; j < 6; ++j) sample.q_rad[j] = c.q[j];
-      const auto modes = cellsim::ground_truth_modes(cell, c.q);
-      sample.modes = {modes.x, modes.y};
+      if (cell.dynamics.model == cellsim::CellModel::kOriented) {
+        for (const auto& m : cellsim::oriented_ground_truth_modes(cell, c.q)) {
+          sample.modes[0].push_back(m.mode);
+          sample.shapes.push_back(m.shape);
+        }
+      } else {
+        const auto modes = cellsim::ground_truth_modes(cell, c.q);
+        sample.modes = {modes.x, modes.y};
+      }
       samples.push_back(sample);
     }
   }

@@ -99,14 +99,14 @@ double thread_cpu_seconds() {
 // Uncertainty to the decision (issue 17): the GP map's plan without draws (today's plan) and with
 // 32 joint posterior draws per node, one after the other in the same run, on one thread; counter
 // `time_ratio` = with / without in thread CPU time (target <= 3).
-void Path100GpUncertaintyRatio(benchmark::State& state) {
-  auto& s = setup();
+void uncertainty_ratio(benchmark::State& state, const cellsim::PaperCell& cell,
+                       const idw::PostureMap& gp_map, std::vector<planner::ClPoint> path) {
   planner::PlannerInputs inputs;
-  inputs.robot = &s.cell.robot;
-  inputs.path.assign(s.path.begin(), s.path.begin() + 100);
+  inputs.robot = &cell.robot;
+  inputs.path = std::move(path);
   inputs.job = paper_cut();
-  inputs.modes = planner::modes_from_map(s.gp_map);
-  inputs.reach = planner::reach_from_map(s.gp_map);
+  inputs.modes = planner::modes_from_map(gp_map);
+  inputs.reach = planner::reach_from_map(gp_map);
   inputs.response = planner::dynamic_response_evaluator();
   planner::GammaSearchOptions options;
   options.threads = 1;
@@ -115,7 +115,7 @@ void Path100GpUncertaintyRatio(benchmark::State& state) {
   int solved = 0, screened = 0, competing = 0;
   for (auto _ : state) {
     for (int with = 0; with < 2; ++with) {
-      if (with == 1) inputs.mode_draws = planner::mode_draws_from_map(s.gp_map, 32);
+      if (with == 1) inputs.mode_draws = planner::mode_draws_from_map(gp_map, 32);
       const double start = thread_cpu_seconds();
       const auto plan = planner::plan_gamma(inputs, options);
       seconds[with] = thread_cpu_seconds() - start;
@@ -141,6 +141,33 @@ void Path100GpUncertaintyRatio(benchmark::State& state) {
   state.counters["nodes_objective_drawn"] = competing;
 }
 
+void Path100GpUncertaintyRatio(benchmark::State& state) {
+  auto& s = setup();
+  uncertainty_ratio(state, s.cell, s.gp_map, {s.path.begin(), s.path.begin() + 100});
+}
+
+// The same on the oriented cell (the bundled one: two wrist modes and the spindle pair, with
+// shapes; draws carry the GP map's shapes), its 100-point path fed along +y_base as the demo's.
+void Path100OrientedGpUncertaintyRatio(benchmark::State& state) {
+  static const auto oriented = [] {
+    struct Oriented {
+      cellsim::PaperCell cell = cellsim::paper_cell();
+      idw::PostureMap gp_map;
+    } out;
+    out.cell.dynamics.model = cellsim::CellModel::kOriented;
+    idw::MapSettings gp;
+    gp.method = idw::MapMethod::kGaussianProcess;
+    out.gp_map = *idw::PostureMap::build(bench::ground_truth_samples(out.cell), gp);
+    return out;
+  }();
+  std::vector<planner::ClPoint> path(setup().path.begin(), setup().path.begin() + 100);
+  for (auto& p : path) {
+    p.axis = Eigen::Vector3d::UnitZ();
+    p.feed_direction = Eigen::Vector3d::UnitY();
+  }
+  uncertainty_ratio(state, oriented.cell, oriented.gp_map, std::move(path));
+}
+
 // Baseline: one thread on a 100-point path (same per-node work), for the threading ratio.
 void Path100OneThread(benchmark::State& state) { run(state, 100, 1); }
 void Path100TwoThreads(benchmark::State& state) { run(state, 100, 2); }
@@ -149,6 +176,10 @@ void Path1000TwoThreads(benchmark::State& state) { run(state, 1000, 2); }
 BENCHMARK(Path100OneThread)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(Path100TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(Path100GpUncertaintyRatio)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(Path100OrientedGpUncertaintyRatio)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK(Path1000TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
