@@ -182,6 +182,28 @@ INSTANTIATE_TEST_SUITE_P(Methods, ModeTrackingHoles,
                          ::testing::Values(MapMethod::kIdw, MapMethod::kGaussianProcess),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
+// The method choice (`auto`) cross-validates every candidate on the holey campaign: each is
+// evaluated, over the modes the held-out postures have, and the chosen map keeps the holes.
+TEST(ModeTrackingDrops, TheMethodChoiceCrossValidatesAHoleyCampaign) {
+  std::mt19937 rng(5);
+  MapSettings base;
+  base.gp.restarts = 1;
+  MapSelectionOptions options;
+  options.idw_powers = {1.0, 2.0};
+  options.idw_neighbours = {0, 6};
+  auto selected = select_map(without_weak_mode(campaign(rng)), base, options);
+  ASSERT_TRUE(selected) << selected.error().message;
+  ASSERT_EQ(selected->selection.candidates.size(), 3u);
+  for (const auto& c : selected->selection.candidates) {
+    EXPECT_TRUE(c.evaluated()) << c.name << ": " << c.note;
+    EXPECT_TRUE(std::isfinite(c.cv_error) && c.cv_error > 0.0 && c.cv_error < 0.1)
+        << c.name << " " << c.cv_error;
+  }
+  const int weak = weak_slot(selected->map);
+  ASSERT_GE(weak, 0);
+  EXPECT_EQ(selected->map.samples_with_mode(0, weak).size(), 36u - kLost.size());
+}
+
 // A mode found at too few postures cannot be interpolated: it is dropped, with a note naming it;
 // min_mode_samples raises the bar.
 TEST(ModeTrackingDrops, AModeInTooFewSamplesIsDroppedWithANote) {
