@@ -7,6 +7,7 @@
 #include "modal/constants.hpp"
 #include "modal/number_format.hpp"
 #include "modal/text_file.hpp"
+#include "planner/internal/designed_node.hpp"
 
 namespace redmill::planner {
 namespace {
@@ -57,13 +58,7 @@ Expected<CampaignDesign> design_campaign(const robot::Robot& robot,
   for (std::size_t p = 0; p < sweep->candidates.size(); ++p) {
     for (const auto& c : sweep->candidates[p]) {
       if (!c.feasible() || !c.has_q) continue;
-      DesignedPosture node;
-      node.point = static_cast<int>(p);
-      node.point_id = path[p].id;
-      node.gamma_rad = c.gamma_rad;
-      node.q = c.q;
-      node.tcp_m = robot::forward_kinematics(robot, c.q).translation();
-      nodes.push_back(node);
+      nodes.push_back(designed_node(robot, path, p, c));
     }
   }
   CampaignDesign design;

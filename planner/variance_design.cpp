@@ -10,6 +10,7 @@
 #include "modal/campaign.hpp"
 #include "planner/campaign_design.hpp"
 #include "planner/cutting_frame.hpp"
+#include "planner/internal/designed_node.hpp"
 #include "planner/internal/node_uncertainty.hpp"
 #include "planner/internal/point_cut.hpp"
 #include "planner/planner_models.hpp"
@@ -172,13 +173,7 @@ Expected<DecisionModel> DecisionModel::make(const robot::Robot& robot,
     for (const auto& c : plan->candidates[p]) {
       if (!kinematic_node(c)) continue;
       const std::size_t index = model.nodes.size();
-      DesignedPosture node;
-      node.point = static_cast<int>(p);
-      node.point_id = path[p].id;
-      node.gamma_rad = c.gamma_rad;
-      node.q = c.q;
-      node.tcp_m = robot::forward_kinematics(robot, c.q).translation();
-      model.nodes.push_back(node);
+      model.nodes.push_back(designed_node(robot, path, p, c));
       if (!plan->path[p].cutting()) continue;
       if (std::isfinite(c.spectral_radius) && std::abs(c.spectral_radius - 1.0) <= kRhoBand) {
         pending.push_back({index, static_cast<int>(p), false, 1.0});
