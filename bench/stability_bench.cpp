@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "stability/lobes.hpp"
+#include "tests/stability/stability_fixtures.hpp"
 
 namespace {
 
@@ -14,24 +15,9 @@ using namespace redmill::stability;
 
 // Insperger & Stepan's benchmark mode in x plus a y mode: 2 teeth, down milling a_e/D = 0.5.
 MillingJob two_dof_job() {
-  MillingJob job;
-  job.tool.teeth = 2;
-  job.tool.diameter_m = 0.02;
-  job.coefficients.kt_n_per_m2 = 6e8;
-  job.coefficients.kr_n_per_m2 = 2e8;
-  job.cut.milling = MillingKind::kDown;
-  job.cut.radial_immersion = 0.5;
-  job.cut.spindle_rpm = 10000;
-  redmill::Mode x;
-  x.natural_frequency_hz = 922.0;
-  x.damping_ratio = 0.011;
-  x.modal_mass_kg = 0.03993;
-  redmill::Mode y;
-  y.natural_frequency_hz = 1100.0;
-  y.damping_ratio = 0.015;
-  y.stiffness_n_per_m = 2.0e6;
-  job.modes.x.push_back(x);
-  job.modes.y.push_back(y);
+  MillingJob job = testing::benchmark_material_cut(2, 0.02, MillingKind::kDown, 0.5, 10000);
+  job.modes.x.push_back(testing::benchmark_mode());
+  job.modes.y.push_back(testing::stiffness_mode(1100.0, 0.015, 2.0e6));
   return *validated(job);
 }
 

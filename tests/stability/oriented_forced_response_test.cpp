@@ -8,6 +8,7 @@
 #include "modal/modal_model.hpp"
 #include "stability/forced_response.hpp"
 #include "stability/forced_response_sdm.hpp"
+#include "tests/stability/stability_fixtures.hpp"
 
 namespace redmill::stability {
 namespace {
@@ -15,14 +16,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 MillingJob down_cut() {
-  MillingJob job;
-  job.tool.teeth = 3;
-  job.tool.diameter_m = 0.012;
-  job.coefficients.kt_n_per_m2 = 6e8;
-  job.coefficients.kr_n_per_m2 = 2e8;
-  job.cut.milling = MillingKind::kDown;
-  job.cut.radial_immersion = 0.4;
-  job.cut.spindle_rpm = 7000.0;
+  MillingJob job = testing::benchmark_material_cut(3, 0.012, MillingKind::kDown, 0.4, 7000.0);
   job.cut.axial_depth_m = 0.5e-3;
   job.cut.feed_per_tooth_m = 0.1e-3;
   return job;

@@ -11,45 +11,17 @@
 #include "stability/forced_response_sdm.hpp"
 #include "stability/lobes.hpp"
 #include "stability/sdm.hpp"
+#include "tests/stability/stability_fixtures.hpp"
 
 namespace redmill::stability {
 namespace {
 
+using testing::benchmark_material_cut;
+using testing::coupled_model;
+using testing::stiffness_mode;
+using testing::with_model;
+
 constexpr double kPi = std::numbers::pi;
-
-Mode mode(double f_hz, double zeta, double k_n_per_m) {
-  Mode m;
-  m.natural_frequency_hz = f_hz;
-  m.damping_ratio = zeta;
-  m.stiffness_n_per_m = k_n_per_m;
-  return m;
-}
-
-MillingJob cut_without_modes(MillingKind kind, double immersion, int teeth, double rpm) {
-  MillingJob job;
-  job.tool.teeth = teeth;
-  job.tool.diameter_m = 0.02;
-  job.coefficients.kt_n_per_m2 = 6e8;
-  job.coefficients.kr_n_per_m2 = 2e8;
-  job.cut.milling = kind;
-  job.cut.radial_immersion = immersion;
-  job.cut.spindle_rpm = rpm;
-  return job;
-}
-
-// Two modes with orthogonal shapes at 25 deg and 115 deg from the base x axis.
-ModalModel coupled_base_model() {
-  ModalModel model;
-  const double a = 25.0 * kPi / 180.0;
-  model.modes.push_back({mode(922.0, 0.011, 1.34e6), {std::cos(a), std::sin(a), 0.0}});
-  model.modes.push_back({mode(1100.0, 0.015, 2.0e6), {-std::sin(a), std::cos(a), 0.0}});
-  return model;
-}
-
-MillingJob with_model(MillingJob job, const ModalModel& milling_frame) {
-  job.modes.oriented = milling_frame.modes;
-  return *validated(job);
-}
 
 double rho(const MillingJob& job, double depth_m, SdmOrder order) {
   MillingJob j = job;
@@ -65,8 +37,8 @@ double rho(const MillingJob& job, double depth_m, SdmOrder order) {
 // The base-frame model turned by theta about z together with the feed direction: the cut sees
 // the same model, so the same multipliers and zero-order limit, for any theta.
 TEST(OrientedModes, RotatingModelAndFeedTogetherChangesNothing) {
-  const MillingJob cut = cut_without_modes(MillingKind::kDown, 0.5, 2, 11000.0);
-  const ModalModel base = coupled_base_model();
+  const MillingJob cut = benchmark_material_cut(2, 0.02, MillingKind::kDown, 0.5, 11000.0);
+  const ModalModel base = coupled_model();
   const ModalModel reference =
       in_milling_frame(base, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY());
   const MillingJob ref_job = with_model(cut, reference);
@@ -97,9 +69,9 @@ TEST(OrientedModes, RotatingModelAndFeedTogetherChangesNothing) {
 // Shapes along x and y are today's per-direction model: identical multipliers, zero-order limit
 // and SDM forced response.
 TEST(OrientedModes, AxisShapesReproduceTheDiagonalModel) {
-  MillingJob diagonal = cut_without_modes(MillingKind::kUp, 0.3, 3, 9000.0);
-  diagonal.modes.x = {mode(922.0, 0.011, 1.34e6)};
-  diagonal.modes.y = {mode(1100.0, 0.015, 2.0e6), mode(1900.0, 0.02, 6.0e6)};
+  MillingJob diagonal = benchmark_material_cut(3, 0.02, MillingKind::kUp, 0.3, 9000.0);
+  diagonal.modes.x = {stiffness_mode(922.0, 0.011, 1.34e6)};
+  diagonal.modes.y = {stiffness_mode(1100.0, 0.015, 2.0e6), stiffness_mode(1900.0, 0.02, 6.0e6)};
   diagonal.cut.feed_per_tooth_m = 0.1e-3;
   diagonal = *validated(diagonal);
   MillingJob oriented = diagonal;
@@ -126,8 +98,8 @@ TEST(OrientedModes, AxisShapesReproduceTheDiagonalModel) {
 // Coupled 2 x 2 model at full immersion with 8 teeth (H(t) nearly constant): the zero-order
 // lobe minimum, with the full FRF matrix, within 1 % of SDM's.
 TEST(OrientedModes, CoupledZeroOrderMatchesSdmAtFullImmersion) {
-  MillingJob job = cut_without_modes(MillingKind::kSlot, 1.0, 8, 2500.0);
-  job = with_model(job, coupled_base_model());
+  MillingJob job = benchmark_material_cut(8, 0.02, MillingKind::kSlot, 1.0, 2500.0);
+  job = with_model(job, coupled_model());
   double zoa_min = 1e9, sdm_min = 1e9;
   LobeOptions lobes;
   lobes.depth_max_m = 10e-3;
@@ -144,9 +116,9 @@ TEST(OrientedModes, CoupledZeroOrderMatchesSdmAtFullImmersion) {
   // (A slot's averaged directional matrix is isotropic, so there the lobes do not depend on
   // the shapes' angle; in half-immersion down milling they do.) The coupling matters: the same
   // modes put on the axes give another zero-order limit.
-  MillingJob half =
-      with_model(cut_without_modes(MillingKind::kDown, 0.5, 2, 11000.0), coupled_base_model());
-  MillingJob axes = cut_without_modes(MillingKind::kDown, 0.5, 2, 11000.0);
+  MillingJob half = with_model(benchmark_material_cut(2, 0.02, MillingKind::kDown, 0.5, 11000.0),
+                               coupled_model());
+  MillingJob axes = benchmark_material_cut(2, 0.02, MillingKind::kDown, 0.5, 11000.0);
   axes.modes.x = {half.modes.oriented[0].mode};
   axes.modes.y = {half.modes.oriented[1].mode};
   const auto coupled = zero_order_depth_limit(half), diagonal = zero_order_depth_limit(axes);
@@ -156,14 +128,14 @@ TEST(OrientedModes, CoupledZeroOrderMatchesSdmAtFullImmersion) {
 }
 
 TEST(OrientedModes, BadShapesNameTheField) {
-  MillingJob job = cut_without_modes(MillingKind::kSlot, 1.0, 2, 5000.0);
-  job.modes.oriented = {{mode(900.0, 0.01, 1e6), Eigen::Vector3d::Zero()}};
+  MillingJob job = benchmark_material_cut(2, 0.02, MillingKind::kSlot, 1.0, 5000.0);
+  job.modes.oriented = {{stiffness_mode(900.0, 0.01, 1e6), Eigen::Vector3d::Zero()}};
   auto v = validated(job);
   ASSERT_FALSE(v);
   EXPECT_NE(v.error().message.find("modes.oriented[0].shape"), std::string::npos)
       << v.error().message;
   // A mode along the tool axis alone cannot chatter in the plane: no in-plane mode left.
-  job.modes.oriented = {{mode(900.0, 0.01, 1e6), Eigen::Vector3d::UnitZ()}};
+  job.modes.oriented = {{stiffness_mode(900.0, 0.01, 1e6), Eigen::Vector3d::UnitZ()}};
   job.cut.axial_depth_m = 1e-3;
   auto r = sdm_stability(job);
   ASSERT_FALSE(r);

@@ -12,48 +12,17 @@
 #include "stability/forced_response.hpp"
 #include "stability/sdm.hpp"
 #include "stability/time_domain.hpp"
+#include "tests/stability/stability_fixtures.hpp"
 
 namespace redmill::stability {
 namespace {
 
+using testing::coupled_cut;
+using testing::coupled_model;
+using testing::stiffness_mode;
+using testing::with_model;
+
 constexpr double kPi = std::numbers::pi;
-
-Mode mode(double f_hz, double zeta, double k_n_per_m) {
-  Mode m;
-  m.natural_frequency_hz = f_hz;
-  m.damping_ratio = zeta;
-  m.stiffness_n_per_m = k_n_per_m;
-  return m;
-}
-
-// Half-immersion down milling, 2 teeth, 11 000 rpm, f_z 0.1 mm.
-MillingJob cut_without_modes(double depth_m) {
-  MillingJob job;
-  job.tool.teeth = 2;
-  job.tool.diameter_m = 0.02;
-  job.coefficients.kt_n_per_m2 = 6e8;
-  job.coefficients.kr_n_per_m2 = 2e8;
-  job.cut.milling = MillingKind::kDown;
-  job.cut.radial_immersion = 0.5;
-  job.cut.spindle_rpm = 11000.0;
-  job.cut.axial_depth_m = depth_m;
-  job.cut.feed_per_tooth_m = 0.1e-3;
-  return job;
-}
-
-// Two modes with orthogonal shapes at 25 deg and 115 deg from the base x axis.
-ModalModel coupled_base_model() {
-  ModalModel model;
-  const double a = 25.0 * kPi / 180.0;
-  model.modes.push_back({mode(922.0, 0.011, 1.34e6), {std::cos(a), std::sin(a), 0.0}});
-  model.modes.push_back({mode(1100.0, 0.015, 2.0e6), {-std::sin(a), std::cos(a), 0.0}});
-  return model;
-}
-
-MillingJob with_model(MillingJob job, const ModalModel& milling_frame) {
-  job.modes.oriented = milling_frame.modes;
-  return *validated(job);
-}
 
 double largest(const Eigen::Matrix2Xd& m) { return m.cwiseAbs().maxCoeff(); }
 
@@ -76,8 +45,8 @@ double spectral_radius(const MillingJob& job, double depth_m) {
 // The base-frame model turned by theta about z together with the feed: the cut sees the same
 // model, so the same motion in the cutting frame (x feed, y normal), for any theta.
 TEST(OrientedTimeDomain, RotatingModelAndFeedTogetherGivesTheSameMotion) {
-  const MillingJob cut = cut_without_modes(1.0e-3);
-  const ModalModel base = coupled_base_model();
+  const MillingJob cut = coupled_cut(1.0e-3);
+  const ModalModel base = coupled_model();
   TimeDomainOptions options;
   options.steps_per_tooth_period = 128;
   options.tooth_periods = 30;
@@ -107,9 +76,9 @@ TEST(OrientedTimeDomain, RotatingModelAndFeedTogetherGivesTheSameMotion) {
 // Shapes along x and y are the per-direction model: the same motion to the last bits, also for
 // a free response from an initial displacement.
 TEST(OrientedTimeDomain, AxisShapesReproduceTheDiagonalModel) {
-  MillingJob diagonal = cut_without_modes(1.2e-3);
-  diagonal.modes.x = {mode(922.0, 0.011, 1.34e6)};
-  diagonal.modes.y = {mode(1100.0, 0.015, 2.0e6), mode(1900.0, 0.02, 6.0e6)};
+  MillingJob diagonal = coupled_cut(1.2e-3);
+  diagonal.modes.x = {stiffness_mode(922.0, 0.011, 1.34e6)};
+  diagonal.modes.y = {stiffness_mode(1100.0, 0.015, 2.0e6), stiffness_mode(1900.0, 0.02, 6.0e6)};
   diagonal = *validated(diagonal);
   MillingJob oriented = diagonal;
   oriented.modes.x.clear();
@@ -140,7 +109,7 @@ TEST(OrientedTimeDomain, AxisShapesReproduceTheDiagonalModel) {
 // the SDM's spectral radius): the time-domain growth per period is the Floquet spectral radius
 // and the verdicts agree.
 TEST(OrientedTimeDomain, VerdictAgreesWithSdmOnBothSidesOfTheLimit) {
-  const MillingJob job = with_model(cut_without_modes(0.0), coupled_base_model());
+  const MillingJob job = with_model(coupled_cut(0.0), coupled_model());
   double stable = 0.1e-3, unstable = 10e-3;
   ASSERT_LT(spectral_radius(job, stable), 1.0);
   ASSERT_GT(spectral_radius(job, unstable), 1.0);
@@ -165,7 +134,7 @@ TEST(OrientedTimeDomain, VerdictAgreesWithSdmOnBothSidesOfTheLimit) {
 // A stable coupled cut from rest settles on the periodic forced response X_k = G(k w) F_k of the
 // full in-plane receptance matrix.
 TEST(OrientedTimeDomain, SettledMotionIsTheCoupledForcedResponse) {
-  const MillingJob job = with_model(cut_without_modes(0.3e-3), coupled_base_model());
+  const MillingJob job = with_model(coupled_cut(0.3e-3), coupled_model());
   TimeDomainOptions options;
   options.tooth_periods = 150;
   // The force jump at the entry costs RK4 an order (2e-7 here, 1.3e-5 at 256 steps).
@@ -187,7 +156,7 @@ TEST(OrientedTimeDomain, SettledMotionIsTheCoupledForcedResponse) {
   const double scale = largest(ss->displacement_m);
   EXPECT_LT(worst, 1e-6 * scale) << "scale " << scale;
   // The coupling matters: the modes on the axes settle elsewhere.
-  MillingJob axes = cut_without_modes(0.3e-3);
+  MillingJob axes = coupled_cut(0.3e-3);
   axes.modes.x = {job.modes.oriented[0].mode};
   axes.modes.y = {job.modes.oriented[1].mode};
   auto diagonal = forced_response(axes);
@@ -204,17 +173,17 @@ TEST(OrientedTimeDomain, SettledMotionIsTheCoupledForcedResponse) {
 // A mode whose shape lies along the tool axis is left out (the cut cannot excite it); with no
 // in-plane mode left the simulation says so.
 TEST(OrientedTimeDomain, ModeAlongTheToolAxisIsLeftOut) {
-  const MillingJob job = with_model(cut_without_modes(0.5e-3), coupled_base_model());
+  const MillingJob job = with_model(coupled_cut(0.5e-3), coupled_model());
   MillingJob with_axial = job;
-  with_axial.modes.oriented.push_back({mode(700.0, 0.02, 1e6), Eigen::Vector3d::UnitZ()});
+  with_axial.modes.oriented.push_back({stiffness_mode(700.0, 0.02, 1e6), Eigen::Vector3d::UnitZ()});
   with_axial = *validated(with_axial);
   TimeDomainOptions options;
   options.tooth_periods = 10;
   const TimeDomainResult a = simulate(job, options);
   const TimeDomainResult b = simulate(with_axial, options);
   EXPECT_EQ(largest(a.displacement_m - b.displacement_m), 0.0);
-  MillingJob axial_only = cut_without_modes(0.5e-3);
-  axial_only.modes.oriented = {{mode(700.0, 0.02, 1e6), Eigen::Vector3d::UnitZ()}};
+  MillingJob axial_only = coupled_cut(0.5e-3);
+  axial_only.modes.oriented = {{stiffness_mode(700.0, 0.02, 1e6), Eigen::Vector3d::UnitZ()}};
   auto none = simulate_regenerative(axial_only, options);
   ASSERT_FALSE(none);
   EXPECT_NE(none.error().message.find("modes.oriented"), std::string::npos) << none.error().message;

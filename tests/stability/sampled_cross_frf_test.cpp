@@ -4,41 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "modal/constants.hpp"
 #include "modal/modal_model.hpp"
 #include "stability/forced_response.hpp"
 #include "stability/lobes.hpp"
+#include "tests/stability/stability_fixtures.hpp"
 
 namespace redmill::stability {
 namespace {
 
-Mode mode(double f_hz, double zeta, double k_n_per_m) {
-  Mode m;
-  m.natural_frequency_hz = f_hz;
-  m.damping_ratio = zeta;
-  m.stiffness_n_per_m = k_n_per_m;
-  return m;
-}
-
-// Half-immersion down milling, 2 teeth, 11 000 rpm (the third tooth harmonic sits on the
-// 1100 Hz mode), on two modes with orthogonal shapes at 25 deg and 115 deg from the feed.
+// The coupled cut 0.3 mm deep on the coupled model (its x axis the feed).
 MillingJob coupled_job() {
-  MillingJob job;
-  job.tool.teeth = 2;
-  job.tool.diameter_m = 0.02;
-  job.coefficients.kt_n_per_m2 = 6e8;
-  job.coefficients.kr_n_per_m2 = 2e8;
-  job.cut.milling = MillingKind::kDown;
-  job.cut.radial_immersion = 0.5;
-  job.cut.spindle_rpm = 11000.0;
-  job.cut.axial_depth_m = 0.3e-3;
-  job.cut.feed_per_tooth_m = 0.1e-3;
-  const double a = 25.0 * std::numbers::pi / 180.0;
-  job.modes.oriented = {{mode(922.0, 0.011, 1.34e6), {std::cos(a), std::sin(a), 0.0}},
-                        {mode(1100.0, 0.015, 2.0e6), {-std::sin(a), std::cos(a), 0.0}}};
-  return *validated(job);
+  return testing::with_model(testing::coupled_cut(0.3e-3), testing::coupled_model());
 }
 
 // The model's receptance matrix sampled every 0.05 Hz from 0 to 12 kHz.

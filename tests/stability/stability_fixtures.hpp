@@ -1,5 +1,9 @@
 #pragma once
-// The cuts the stability tests share.
+// The cuts and modal models the stability tests (and bench/stability_bench.cpp) share.
+#include <cmath>
+#include <numbers>
+
+#include "modal/modal_model.hpp"
 #include "stability/milling_model.hpp"
 
 namespace redmill::stability::testing {
@@ -23,24 +27,72 @@ inline MillingJob paper_slot() {
   return job;
 }
 
-// Insperger & Stepan's single-degree-of-freedom milling benchmark (922 Hz, zeta 0.011,
-// m 0.03993 kg, Kt 6e8 N/m^2, Kn 2e8 N/m^2, 2 teeth, D = 20 mm), validated.
-inline MillingJob benchmark_job(MillingKind kind, double immersion, double rpm = 5000.0,
-                                double depth_m = CutParameters{}.axial_depth_m) {
+// Insperger & Stepan's material (Kt 6e8 N/m^2, Kn 2e8 N/m^2) cut by a tool of `teeth` teeth and
+// diameter_m, without modes; depth and feed per tooth are left at 0.
+inline MillingJob benchmark_material_cut(int teeth, double diameter_m, MillingKind kind,
+                                         double immersion, double rpm) {
   MillingJob job;
-  job.tool.teeth = 2;
-  job.tool.diameter_m = 0.02;
+  job.tool.teeth = teeth;
+  job.tool.diameter_m = diameter_m;
   job.coefficients.kt_n_per_m2 = 6e8;
   job.coefficients.kr_n_per_m2 = 2e8;
   job.cut.milling = kind;
   job.cut.radial_immersion = immersion;
   job.cut.spindle_rpm = rpm;
-  job.cut.axial_depth_m = depth_m;
+  return job;
+}
+
+// Insperger & Stepan's benchmark mode: 922 Hz, zeta 0.011, m 0.03993 kg.
+inline Mode benchmark_mode() {
   Mode m;
   m.natural_frequency_hz = 922.0;
   m.damping_ratio = 0.011;
   m.modal_mass_kg = 0.03993;
-  job.modes.x.push_back(m);
+  return m;
+}
+
+// Insperger & Stepan's single-degree-of-freedom milling benchmark (the mode above in x, their
+// material, 2 teeth, D = 20 mm), validated.
+inline MillingJob benchmark_job(MillingKind kind, double immersion, double rpm = 5000.0,
+                                double depth_m = CutParameters{}.axial_depth_m) {
+  MillingJob job = benchmark_material_cut(2, 0.02, kind, immersion, rpm);
+  job.cut.axial_depth_m = depth_m;
+  job.modes.x.push_back(benchmark_mode());
+  return *validated(job);
+}
+
+// A mode given by its modal stiffness (the mass is left for validated() to derive).
+inline Mode stiffness_mode(double f_hz, double zeta, double k_n_per_m) {
+  Mode m;
+  m.natural_frequency_hz = f_hz;
+  m.damping_ratio = zeta;
+  m.stiffness_n_per_m = k_n_per_m;
+  return m;
+}
+
+// Half-immersion down milling with the benchmark's tool (2 teeth, D = 20 mm) at 11 000 rpm,
+// f_z 0.1 mm (the third tooth harmonic sits on coupled_model()'s 1100 Hz mode), without modes.
+inline MillingJob coupled_cut(double depth_m) {
+  MillingJob job = benchmark_material_cut(2, 0.02, MillingKind::kDown, 0.5, 11000.0);
+  job.cut.axial_depth_m = depth_m;
+  job.cut.feed_per_tooth_m = 0.1e-3;
+  return job;
+}
+
+// Two modes with orthogonal shapes at 25 deg and 115 deg from the x axis: 922 Hz, zeta 0.011,
+// 1.34 N/um and 1100 Hz, zeta 0.015, 2 N/um.
+inline ModalModel coupled_model() {
+  ModalModel model;
+  const double a = 25.0 * std::numbers::pi / 180.0;
+  model.modes.push_back({stiffness_mode(922.0, 0.011, 1.34e6), {std::cos(a), std::sin(a), 0.0}});
+  model.modes.push_back({stiffness_mode(1100.0, 0.015, 2.0e6), {-std::sin(a), std::cos(a), 0.0}});
+  return model;
+}
+
+// `job` on the modes of `milling_frame` (a model in the milling frame: x feed, y normal),
+// validated.
+inline MillingJob with_model(MillingJob job, const ModalModel& milling_frame) {
+  job.modes.oriented = milling_frame.modes;
   return *validated(job);
 }
 
