@@ -9,6 +9,7 @@
 
 #include "tests/reliability/run_redmill.hpp"
 #include "tests/reliability/slot_job.hpp"
+#include "tests/reliability/small_campaign.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -35,7 +36,7 @@ void expect_capped(const ProgramRun& r, const std::string& named, const std::str
 
 TEST(BoundedWork, SizesBeyondTheirCapStopBeforeStartingWithTheEstimatedCost) {
   TemporaryFolder dir;
-  write_text(dir / "job.toml", kLobesJob);
+  write_file(dir / "job.toml", kLobesJob);
   const ProgramRun lobes =
       run_redmill(dir.path(), {"lobes", "--job", "job.toml", "--out", "l.csv"});
   expect_capped(lobes, "job.toml: lobes.rpm_points = 1 000 000", "20 000");
@@ -56,12 +57,7 @@ TEST(BoundedWork, SizesBeyondTheirCapStopBeforeStartingWithTheEstimatedCost) {
 
 TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
   TemporaryFolder dir;
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
-                                     "--gamma-min-deg", "-20", "--gamma-max-deg", "20", "--hits",
-                                     "1", "--bad-hit-every", "0"})
-                .exit_code,
-            0);
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
+  ASSERT_TRUE(small_processed_campaign(dir.path(), "20"));
   const std::vector<std::string> gp = {"map",   "build",    "--campaign", "p.h5",         "--out",
                                        "gp.h5", "--method", "gp",         "--gp-restarts"};
   auto with = [](std::vector<std::string> args, std::vector<std::string> more) {
@@ -83,7 +79,7 @@ TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
 
   std::string csv = "f_hz,re,im,coherence\n";
   for (int n = 0; n < 400; ++n) csv += std::to_string(100 + 2 * n) + ",1e-7,-1e-7,1\n";
-  write_text(dir / "frf.csv", csv);
+  write_file(dir / "frf.csv", csv);
   expect_capped(
       run_redmill(dir.path(), {"fit", "--frf", "frf.csv", "--out", "m.json", "--max-order", "400"}),
       "--max-order = 400", "120");
@@ -96,7 +92,7 @@ TEST(BoundedWork, MapAndFitCapsAndAllowLarge) {
 TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   TemporaryFolder dir;
   const std::string cut = two_mode_job(kCut);
-  write_text(dir / "dense.toml", cut + "[sdm]\nsteps = 3000\nsolver = \"dense\"\n");
+  write_file(dir / "dense.toml", cut + "[sdm]\nsteps = 3000\nsolver = \"dense\"\n");
   for (const std::string command : {"stability", "dri"}) {
     const ProgramRun r =
         run_redmill(dir.path(), {command, "--job", "dense.toml", "--out", "r.json"});
@@ -111,7 +107,7 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
        at = high.find("f_hz = 250.0")) {
     high.replace(at, 12, "f_hz = 50000.0");
   }
-  write_text(dir / "high.toml",
+  write_file(dir / "high.toml",
              high + "[lobes]\nrpm_min = 1000\nrpm_max = 16000\nrpm_points = 400\n");
   const ProgramRun lobes =
       run_redmill(dir.path(), {"lobes", "--job", "high.toml", "--out", "l.csv"});
@@ -124,17 +120,9 @@ TEST(BoundedWork, SdmStepsBeyondTheirCapStopEveryCommandThatSolves) {
   const ProgramRun one = run_redmill(dir.path(), {"stability", "--job", "high.toml"});
   EXPECT_EQ(one.exit_code, 0) << describe(one);
   // optimize and placement: the steps at every (point, gamma) node, from the map's modes.
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
-                                     "--gamma-min-deg", "-20", "--gamma-max-deg", "20", "--hits",
-                                     "1", "--bad-hit-every", "0"})
-                .exit_code,
-            0);
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
-  ASSERT_EQ(
-      run_redmill(dir.path(), {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code,
-      0);
+  ASSERT_TRUE(small_processed_campaign(dir.path(), "20", "m.h5"));
   const fs::path cell = redmill::testing::datasets_dir() / "paper_cell";
-  write_text(dir / "opt.toml", "robot = \"" + (cell / "robot.toml").string() +
+  write_file(dir / "opt.toml", "robot = \"" + (cell / "robot.toml").string() +
                                    "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
                                    (cell / "slots.csv").string() + "\"\n" + slot_cut(kCut) +
                                    "[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = 10\n"

@@ -34,14 +34,14 @@ std::string flipped(const std::string& bytes, std::mt19937_64& random, int count
 Counts sweep(const fs::path& dir, const std::string& original,
              const std::vector<std::string>& reader) {
   Counts counts;
-  write_text(dir / "x.h5", original);
+  write_file(dir / "x.h5", original);
   const ProgramRun baseline = run_redmill(dir, reader);
   EXPECT_EQ(baseline.exit_code, 0) << describe(baseline);
   const int seeds = redmill::testing::test_count(20);
   for (int seed = 0; seed < seeds; ++seed) {
     for (int bytes : {1, 10, 100}) {
       std::mt19937_64 random(redmill::testing::test_seed(7) * 1000003u + seed * 131u + bytes);
-      write_text(dir / "x.h5", flipped(original, random, bytes));
+      write_file(dir / "x.h5", flipped(original, random, bytes));
       const ProgramRun r = run_redmill(dir, reader);
       SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(bytes) + " bytes");
       ++counts.runs;

@@ -23,6 +23,7 @@
 
 #include "tests/reliability/run_redmill.hpp"
 #include "tests/reliability/slot_job.hpp"
+#include "tests/reliability/small_campaign.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -110,8 +111,8 @@ class Catalogue {
 
  private:
   Verdict run(const Case& c) {
-    for (const auto& [name, bytes] : c.files) write_text(dir_ / name, bytes);
-    if (!c.output.empty()) write_text(dir_ / c.output, "previous");
+    for (const auto& [name, bytes] : c.files) write_file(dir_ / name, bytes);
+    if (!c.output.empty()) write_file(dir_ / c.output, "previous");
     const std::string kept = c.kept.empty() ? std::string() : slurp(dir_ / c.kept);
     const ProgramRun r = run_redmill(dir_, c.args, c.strace, 120.0);
     last_ = describe(r);
@@ -177,13 +178,7 @@ TEST(Catalogue, EveryCaseIsHandled) {
   const std::string robot = (cell / "robot.toml").string();
   const std::string slots = (cell / "slots.csv").string();
   // Fixtures: a small campaign, its processed copy, a map, an FRF, a hit, a plan.
-  ASSERT_EQ(
-      run_redmill(d, {"campaign", "generate", "--out", "c.h5", "--points", "1", "--gamma-min-deg",
-                      "-20", "--gamma-max-deg", "20", "--hits", "1", "--bad-hit-every", "0"})
-          .exit_code,
-      0);
-  ASSERT_EQ(run_redmill(d, {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
-  ASSERT_EQ(run_redmill(d, {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code, 0);
+  ASSERT_TRUE(small_processed_campaign(d, "20", "m.h5"));
   ASSERT_EQ(run_redmill(d, {"campaign", "export", "c.h5", "--out", "records"}).exit_code, 0);
   std::string frf = "f_hz,re,im,coherence\n";
   for (int n = 0; n < 200; ++n) {
@@ -192,17 +187,17 @@ TEST(Catalogue, EveryCaseIsHandled) {
     frf +=
         num(f) + "," + num(1e-7 * (1 - r * r) / den) + "," + num(-1e-7 * 0.08 * r / den) + ",1\n";
   }
-  write_text(d / "frf.csv", frf);
+  write_file(d / "frf.csv", frf);
   std::string hit = "time_s,force_N,response\n";
   for (int n = 0; n < 512; ++n) {
     hit += num(n / 10240.0) + "," + (n == 5 ? "100" : "0") + "," +
            num(n > 5 ? 0.01 * std::exp(-0.01 * n) * std::sin(0.3 * n) : 0.0) + "\n";
   }
-  write_text(d / "hit.csv", hit);
+  write_file(d / "hit.csv", hit);
   const std::string opt_job = "robot = \"" + robot + "\"\nmap = \"m.h5\"\n[path]\ncl_file = \"" +
                               slots + "\"\n" + slot_cut(kCut) +
                               "[gamma]\nmin_deg = -20\nmax_deg = 20\nstep_deg = 10\n";
-  write_text(d / "opt.toml", opt_job);
+  write_file(d / "opt.toml", opt_job);
   ASSERT_EQ(
       run_redmill(d, {"optimize", "--job", "opt.toml", "--out", "plan", "--no-plots"}).exit_code,
       0);
@@ -642,7 +637,7 @@ TEST(Catalogue, EveryCaseIsHandled) {
            {"p.h5", {"campaign", "summary", "x.h5"}},
            {"m.h5", {"map", "predict", "--map", "x.h5", "--q-deg", "0,10,10,0,30,0"}}}) {
     const std::string original = slurp(d / file);
-    write_text(d / "x.h5", original);
+    write_file(d / "x.h5", original);
     const ProgramRun intact = run_redmill(d, reader);
     ASSERT_EQ(intact.exit_code, 0) << describe(intact);
     for (int seed = 0; seed < 4; ++seed) {

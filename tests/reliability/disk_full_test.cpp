@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tests/reliability/run_redmill.hpp"
+#include "tests/reliability/small_campaign.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -16,10 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using redmill::testing::TemporaryFolder;
-
-const std::vector<std::string> kGenerate = {"campaign", "generate", "--out", "c.h5",
-                                            "--points", "1",        "2",     "--gamma-step-deg",
-                                            "40",       "--hits",   "1"};
 
 int count_pwrites(const fs::path& dir, const std::vector<std::string>& args) {
   const fs::path trace = dir / ".trace";
@@ -56,7 +53,7 @@ Tally sweep(const fs::path& dir, const std::vector<std::string>& args, const std
       EXPECT_EQ(slurp(dir / output), previous) << "previous " << output << " lost";
       ++tally.kept_previous;
     }
-    write_text(dir / output, previous);
+    write_file(dir / output, previous);
   }
   return tally;
 }
@@ -74,11 +71,11 @@ std::vector<int> spread(int total) {
 TEST(DiskFull, CampaignWriteKeepsThePreviousFileOrWritesAVerifiedOne) {
   if (!have_strace()) GTEST_SKIP() << "strace not installed";
   TemporaryFolder dir;
-  ASSERT_EQ(run_redmill(dir.path(), kGenerate).exit_code, 0);
-  const int total = count_pwrites(dir.path(), kGenerate);
+  ASSERT_EQ(run_redmill(dir.path(), kTwoPointGenerate).exit_code, 0);
+  const int total = count_pwrites(dir.path(), kTwoPointGenerate);
   ASSERT_GT(total, 10);
   const Tally tally =
-      sweep(dir.path(), kGenerate, "c.h5", spread(total), {"campaign", "summary", "c.h5"});
+      sweep(dir.path(), kTwoPointGenerate, "c.h5", spread(total), {"campaign", "summary", "c.h5"});
   // The last writes (superblock, metadata at flush/close) cannot be made up for later.
   EXPECT_GE(tally.kept_previous, 2);
 }
@@ -86,7 +83,7 @@ TEST(DiskFull, CampaignWriteKeepsThePreviousFileOrWritesAVerifiedOne) {
 TEST(DiskFull, MapWriteKeepsThePreviousFileOrWritesAVerifiedOne) {
   if (!have_strace()) GTEST_SKIP() << "strace not installed";
   TemporaryFolder dir;
-  ASSERT_EQ(run_redmill(dir.path(), kGenerate).exit_code, 0);
+  ASSERT_EQ(run_redmill(dir.path(), kTwoPointGenerate).exit_code, 0);
   const std::vector<std::string> build = {"map",   "build", "--campaign",        "c.h5",
                                           "--out", "m.h5",  "--use-ground-truth"};
   const ProgramRun first = run_redmill(dir.path(), build);

@@ -57,7 +57,7 @@ TEST(HostileJobs, UnitSlipsOverflowsAndHugeSizesAreOneLineErrors) {
       job = replaced(replaced(job, "kt_n_per_mm2 = 1661.8", "kt_n_per_mm2 = 1e5"),
                      "axial_depth_mm = 1.0", "axial_depth_mm = 1000");
     }
-    write_text(dir / "job.toml", job);
+    write_file(dir / "job.toml", job);
     const ProgramRun r = run_redmill(dir.path(), {c.command, "--job", "job.toml"});
     SCOPED_TRACE(std::string(c.command) + " with " + c.to);
     EXPECT_EQ(r.signal, 0) << describe(r);

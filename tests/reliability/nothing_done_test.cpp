@@ -13,6 +13,7 @@
 
 #include "tests/reliability/run_redmill.hpp"
 #include "tests/reliability/slot_job.hpp"
+#include "tests/reliability/small_campaign.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -36,7 +37,7 @@ void replace_in_file(const fs::path& path, const std::string& from, const std::s
     ++count;
   }
   ASSERT_GT(count, 0) << from << " not in " << path;
-  write_text(path, text);
+  write_file(path, text);
 }
 
 // What a foreign tool (h5py, MATLAB) leaves after editing a joint angle: no content digest.
@@ -118,12 +119,7 @@ std::vector<double> x_frequencies(const std::string& json) {
 
 TEST(NothingDone, MapPredictRefusesNanAndAHugeIdwPowerIsTheNearestSample) {
   TemporaryFolder dir;
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
-                                     "--gamma-min-deg", "-10", "--gamma-max-deg", "10", "--hits",
-                                     "1", "--bad-hit-every", "0"})
-                .exit_code,
-            0);
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
+  ASSERT_TRUE(small_processed_campaign(dir.path(), "10"));
   for (const char* power : {"1", "1e300"}) {
     const ProgramRun built = run_redmill(
         dir.path(), {"map", "build", "--campaign", "p.h5", "--out",
@@ -177,7 +173,7 @@ TEST(NothingDone, MapPredictRefusesNanAndAHugeIdwPowerIsTheNearestSample) {
 
 TEST(NothingDone, HugeFeedRateIsRefused) {
   TemporaryFolder dir;
-  write_text(dir / "job.toml",
+  write_file(dir / "job.toml",
              two_mode_job("spindle_rpm = 5000\naxial_depth_mm = 1.0\nfeed_mm_per_min = 1e300\n"));
   for (const char* command : {"stability", "dri"}) {
     const ProgramRun r = run_redmill(dir.path(), {command, "--job", "job.toml"});

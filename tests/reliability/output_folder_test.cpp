@@ -51,8 +51,8 @@ class OutputFolder : public ::testing::Test {
         d, {"map", "build", "--campaign", (datasets_dir() / "paper_cell/campaign.h5").string(),
             "--out", "MAP.h5", "--use-ground-truth"});
     ASSERT_EQ(map.exit_code, 0) << describe(map);
-    write_text(d / "path.csv", "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n");
-    write_text(d / "job.toml", "robot = \"" + (datasets_dir() / "paper_cell/robot.toml").string() +
+    write_file(d / "path.csv", "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n");
+    write_file(d / "job.toml", "robot = \"" + (datasets_dir() / "paper_cell/robot.toml").string() +
                                    "\"\nmap = \"MAP.h5\"\n" + kJob);
     const ProgramRun first = run_redmill(d, args_);
     ASSERT_EQ(first.exit_code, 0) << describe(first);
@@ -104,7 +104,7 @@ TEST_F(OutputFolder, AFullDiskLeavesTheWholePreviousFolder) {
 
 TEST_F(OutputFolder, AFolderOfOtherFilesIsNeverReplaced) {
   fs::create_directory(dir_ / "mine");
-  write_text(dir_ / "mine" / "thesis.tex", "precious");
+  write_file(dir_ / "mine" / "thesis.tex", "precious");
   std::vector<std::string> args = args_;
   args[4] = "mine";
   const ProgramRun r = run_redmill(dir_.path(), args);

@@ -6,6 +6,7 @@
 
 #include "tests/reliability/run_redmill.hpp"
 #include "tests/reliability/slot_job.hpp"
+#include "tests/reliability/small_campaign.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
@@ -14,7 +15,7 @@ namespace {
 TEST(ProgressLines, ALongLobeRunPrintsProgressLinesOutsideATerminal) {
   redmill::testing::TemporaryFolder dir;
   // About 15 s of work at 3 ms per spindle speed: more than the 5 s between progress lines.
-  write_text(dir / "job.toml",
+  write_file(dir / "job.toml",
              two_mode_job("feed_per_tooth_mm = 0.008\n",
                           "[lobes]\nrpm_min = 4000\nrpm_max = 16000\n"
                           "depth_max_mm = 8.0\nrpm_points = 5000\nthreads = 1\n"));
@@ -32,7 +33,7 @@ TEST(ProgressLines, LongStabilityDriAndGammaPlotRunsPrintProgressLines) {
   const std::string job =
       two_mode_job("feed_per_tooth_mm = 0.008\nspindle_rpm = 5000\naxial_depth_mm = 0.2\n");
   // A dense solve of 300 steps: about 8 s.
-  write_text(dir / "dense.toml", job + "[sdm]\nsteps = 300\nsolver = \"dense\"\n");
+  write_file(dir / "dense.toml", job + "[sdm]\nsteps = 300\nsolver = \"dense\"\n");
   const ProgramRun solve = run_redmill(dir.path(), {"stability", "--job", "dense.toml"});
   ASSERT_EQ(solve.exit_code, 0) << describe(solve);
   EXPECT_NE(solve.err.find("redmill: stability: sdm solve, 300 steps per tooth period (dense): "),
@@ -41,7 +42,7 @@ TEST(ProgressLines, LongStabilityDriAndGammaPlotRunsPrintProgressLines) {
   EXPECT_NE(solve.err.find(" in all\n"), std::string::npos) << solve.err;
 
   // 1 500 revolutions of wall profile: about 5 s.
-  write_text(dir / "dri.toml", job);
+  write_file(dir / "dri.toml", job);
   const ProgramRun dri = run_redmill(
       dir.path(), {"dri", "--job", "dri.toml", "--revolutions", "1500", "--allow-large"});
   ASSERT_EQ(dri.exit_code, 0) << describe(dri);
@@ -50,15 +51,7 @@ TEST(ProgressLines, LongStabilityDriAndGammaPlotRunsPrintProgressLines) {
       << dri.err;
 
   // 900 001 gamma values: about 15 s.
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "generate", "--out", "c.h5", "--points", "1",
-                                     "--gamma-min-deg", "-20", "--gamma-max-deg", "20", "--hits",
-                                     "1", "--bad-hit-every", "0"})
-                .exit_code,
-            0);
-  ASSERT_EQ(run_redmill(dir.path(), {"campaign", "process", "c.h5", "--out", "p.h5"}).exit_code, 0);
-  ASSERT_EQ(
-      run_redmill(dir.path(), {"map", "build", "--campaign", "p.h5", "--out", "m.h5"}).exit_code,
-      0);
+  ASSERT_TRUE(small_processed_campaign(dir.path(), "20", "m.h5"));
   const ProgramRun curve = run_redmill(
       dir.path(),
       {"map", "gamma-plot", "--map", "m.h5", "--robot",

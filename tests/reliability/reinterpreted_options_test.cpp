@@ -46,7 +46,7 @@ TEST(ReinterpretedOptions, RunoutListsMustHaveOneOffsetPerToothAndFiniteEccentri
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.runout);
-    write_text(dir / "job.toml", kDriJob + c.runout + "\n");
+    write_file(dir / "job.toml", kDriJob + c.runout + "\n");
     const ProgramRun r = run_redmill(dir.path(), {"dri", "--job", "job.toml"});
     if (c.accepted) {
       EXPECT_EQ(r.exit_code, 0) << describe(r);
@@ -68,7 +68,7 @@ TEST(ReinterpretedOptions, ANegativeWindowDecayIsAnErrorNotTheFileValue) {
     csv += std::to_string(f) + "," + std::to_string(h.real() * 1e6) + "e-6," +
            std::to_string(h.imag() * 1e6) + "e-6,1\n";
   }
-  write_text(dir / "frf.csv", csv);
+  write_file(dir / "frf.csv", csv);
   for (const char* decay : {"-5", "nan"}) {
     SCOPED_TRACE(decay);
     const ProgramRun r = run_redmill(dir.path(), {"fit", "--frf", "frf.csv", "--out", "m.json",
@@ -114,7 +114,7 @@ TEST(ReinterpretedOptions, IkRefusesABadBottomRowAndGivesEachBranchOnceWithoutLi
   ASSERT_NE(limits, std::string::npos);
   ASSERT_NE(tool, std::string::npos);
   robot.erase(limits, tool - limits);
-  write_text(dir / "free.toml", robot);
+  write_file(dir / "free.toml", robot);
   const ProgramRun free = run_redmill(
       dir.path(), {"kin", "ik", "--robot", "free.toml", "--pose", kPoseRows + "0,0,0,1"});
   ASSERT_EQ(free.exit_code, 0) << describe(free);

@@ -49,17 +49,6 @@ std::vector<fs::path> temporaries_in(const fs::path& dir) {
   return found;
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 bool is_one_line_naming(const std::string& err, const std::string& name) {
   return !err.empty() && err.back() == '\n' && std::count(err.begin(), err.end(), '\n') == 1 &&
          err.find(name) != std::string::npos;

@@ -6,11 +6,14 @@
 #include <vector>
 
 #include "tests/support/program_run.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace redmill::reliability {
 
 using testing::describe;
 using testing::ProgramRun;
+using testing::slurp;
+using testing::write_file;
 
 // `redmill args...` in `dir`; with `strace_options` non-empty, under `strace -f <options>` (with
 // `-o /dev/null` unless the options name an output). With timeout_s > 0 a run still going after
@@ -23,9 +26,6 @@ bool have_strace();
 
 // Files and folders below `dir` whose name holds ".tmp.".
 std::vector<std::filesystem::path> temporaries_in(const std::filesystem::path& dir);
-
-std::string slurp(const std::filesystem::path& path);
-void write_text(const std::filesystem::path& path, const std::string& text);
 
 // The stderr of a failed run is one line (one '\n', at the end) that mentions `name`.
 bool is_one_line_naming(const std::string& err, const std::string& name);
