@@ -98,38 +98,52 @@ std::int64_t schema_version_for(const Campaign& c) {
   return kCampaignSchemaVersion;
 }
 
+// The per-mode columns of a mode-set group (ground_truth, oriented_modes, ...), in file order.
+struct ModeColumns {
+  std::vector<double> f_hz, zeta, mass, stiffness;
+  std::vector<std::complex<double>> residue;
+
+  void append(const Mode& m) {
+    f_hz.push_back(m.natural_frequency_hz);
+    zeta.push_back(m.damping_ratio);
+    mass.push_back(m.modal_mass_kg);
+    stiffness.push_back(m.stiffness_n_per_m);
+    residue.push_back(m.residue);
+  }
+  Mode mode(std::size_t i) const {
+    return Mode{f_hz[i], zeta[i], mass[i], stiffness[i], residue[i]};
+  }
+};
+
+Expected<void> write_mode_columns(const h5::Node& group, const ModeColumns& columns) {
+  const Dims m{columns.f_hz.size()};
+  REDMILL_TRY(group.write("natural_frequency_hz", columns.f_hz, m, "Hz"));
+  REDMILL_TRY(group.write("damping_ratio", columns.zeta, m, "1"));
+  REDMILL_TRY(group.write("modal_mass_kg", columns.mass, m, "kg"));
+  REDMILL_TRY(group.write("stiffness_n_per_m", columns.stiffness, m, "N/m"));
+  REDMILL_TRY(group.write("residue", columns.residue, m, "m/(N*s)"));
+  return {};
+}
+
 Expected<void> write_mode_sets(const h5::Node& parent, const std::string& name,
                                const std::vector<PostureModes>& sets) {
   auto group = parent.create_group(name);
   if (!group) return tl::unexpected(group.error());
   std::vector<std::int32_t> set_posture, set_count;
   std::vector<std::int8_t> set_direction;
-  std::vector<double> f_hz, zeta, mass, stiffness;
-  std::vector<std::complex<double>> residue;
+  ModeColumns columns;
   for (const auto& set : sets) {
     set_posture.push_back(set.posture_index);
     set_direction.push_back(static_cast<std::int8_t>(set.direction));
     set_count.push_back(static_cast<std::int32_t>(set.modes.size()));
-    for (const auto& m : set.modes) {
-      f_hz.push_back(m.natural_frequency_hz);
-      zeta.push_back(m.damping_ratio);
-      mass.push_back(m.modal_mass_kg);
-      stiffness.push_back(m.stiffness_n_per_m);
-      residue.push_back(m.residue);
-    }
+    for (const auto& m : set.modes) columns.append(m);
   }
   const Dims s{sets.size()};
-  const Dims m{f_hz.size()};
   REDMILL_TRY(group->write("set_posture_index", set_posture, s, "1"));
   REDMILL_TRY(group->write("set_direction", set_direction, s, "1"));
   REDMILL_TRY(group->set_attribute("direction_codes", std::string_view("0=x,1=y,2=z")));
   REDMILL_TRY(group->write("set_mode_count", set_count, s, "1"));
-  REDMILL_TRY(group->write("natural_frequency_hz", f_hz, m, "Hz"));
-  REDMILL_TRY(group->write("damping_ratio", zeta, m, "1"));
-  REDMILL_TRY(group->write("modal_mass_kg", mass, m, "kg"));
-  REDMILL_TRY(group->write("stiffness_n_per_m", stiffness, m, "N/m"));
-  REDMILL_TRY(group->write("residue", residue, m, "m/(N*s)"));
-  return {};
+  return write_mode_columns(*group, columns);
 }
 
 Expected<void> write_shaped_mode_sets(const h5::Node& parent, const std::string& name,
@@ -137,31 +151,22 @@ Expected<void> write_shaped_mode_sets(const h5::Node& parent, const std::string&
   auto group = parent.create_group(name);
   if (!group) return tl::unexpected(group.error());
   std::vector<std::int32_t> set_posture, set_count;
-  std::vector<double> f_hz, zeta, mass, stiffness, shape;
-  std::vector<std::complex<double>> residue;
+  std::vector<double> shape;
+  ModeColumns columns;
   for (const auto& set : sets) {
     set_posture.push_back(set.posture_index);
     set_count.push_back(static_cast<std::int32_t>(set.modes.size()));
     for (const auto& m : set.modes) {
-      f_hz.push_back(m.mode.natural_frequency_hz);
-      zeta.push_back(m.mode.damping_ratio);
-      mass.push_back(m.mode.modal_mass_kg);
-      stiffness.push_back(m.mode.stiffness_n_per_m);
-      residue.push_back(m.mode.residue);
+      columns.append(m.mode);
       for (int k = 0; k < 3; ++k) shape.push_back(m.shape[k]);
     }
   }
   const Dims s{sets.size()};
-  const Dims m{f_hz.size()};
   REDMILL_TRY(group->set_attribute("frame", std::string_view("base")));
   REDMILL_TRY(group->write("set_posture_index", set_posture, s, "1"));
   REDMILL_TRY(group->write("set_mode_count", set_count, s, "1"));
-  REDMILL_TRY(group->write("natural_frequency_hz", f_hz, m, "Hz"));
-  REDMILL_TRY(group->write("damping_ratio", zeta, m, "1"));
-  REDMILL_TRY(group->write("modal_mass_kg", mass, m, "kg"));
-  REDMILL_TRY(group->write("stiffness_n_per_m", stiffness, m, "N/m"));
-  REDMILL_TRY(group->write("residue", residue, m, "m/(N*s)"));
-  REDMILL_TRY(group->write("shape", shape, Dims{f_hz.size(), 3}, "1"));
+  REDMILL_TRY(write_mode_columns(*group, columns));
+  REDMILL_TRY(group->write("shape", shape, Dims{columns.f_hz.size(), 3}, "1"));
   return {};
 }
 
@@ -367,6 +372,25 @@ Expected<std::vector<T>> read_column(const h5::Node& group, const std::string& n
   return std::move(array->values);
 }
 
+// The per-mode columns of a mode-set group whose sets hold `count` modes each.
+Expected<ModeColumns> read_mode_columns(const h5::Node& group,
+                                        const std::vector<std::int32_t>& count) {
+  std::uint64_t total = 0;
+  for (std::size_t k = 0; k < count.size(); ++k) {
+    if (count[k] < 0) {
+      return fail(group.where("set_mode_count") + "row " + std::to_string(k) + ": negative count");
+    }
+    total += static_cast<std::uint64_t>(count[k]);
+  }
+  REDMILL_TRY(f_hz, read_column<double>(group, "natural_frequency_hz", total, {"Hz"}));
+  REDMILL_TRY(zeta, read_column<double>(group, "damping_ratio", total, {"1"}));
+  REDMILL_TRY(mass, read_column<double>(group, "modal_mass_kg", total, {"kg"}));
+  REDMILL_TRY(stiffness, read_column<double>(group, "stiffness_n_per_m", total, {"N/m"}));
+  REDMILL_TRY(residue, read_column<std::complex<double>>(group, "residue", total, {"m/(N*s)"}));
+  return ModeColumns{std::move(f_hz), std::move(zeta), std::move(mass), std::move(stiffness),
+                     std::move(residue)};
+}
+
 Expected<Direction> direction_code(const h5::Node& group, const std::string& name, std::size_t row,
                                    int code) {
   if (code < 0 || code > 2) {
@@ -389,23 +413,8 @@ Expected<std::vector<PostureModes>> read_mode_sets(const h5::Node& root, const s
   if (!direction) return tl::unexpected(direction.error());
   auto count = read_column<std::int32_t>(*group, "set_mode_count", sets, {"1"});
   if (!count) return tl::unexpected(count.error());
-  std::uint64_t total = 0;
-  for (std::size_t k = 0; k < count->size(); ++k) {
-    if ((*count)[k] < 0) {
-      return fail(group->where("set_mode_count") + "row " + std::to_string(k) + ": negative count");
-    }
-    total += static_cast<std::uint64_t>((*count)[k]);
-  }
-  auto f_hz = read_column<double>(*group, "natural_frequency_hz", total, {"Hz"});
-  if (!f_hz) return tl::unexpected(f_hz.error());
-  auto zeta = read_column<double>(*group, "damping_ratio", total, {"1"});
-  if (!zeta) return tl::unexpected(zeta.error());
-  auto mass = read_column<double>(*group, "modal_mass_kg", total, {"kg"});
-  if (!mass) return tl::unexpected(mass.error());
-  auto stiffness = read_column<double>(*group, "stiffness_n_per_m", total, {"N/m"});
-  if (!stiffness) return tl::unexpected(stiffness.error());
-  auto residue = read_column<std::complex<double>>(*group, "residue", total, {"m/(N*s)"});
-  if (!residue) return tl::unexpected(residue.error());
+  auto columns = read_mode_columns(*group, *count);
+  if (!columns) return tl::unexpected(columns.error());
   std::vector<PostureModes> result(sets);
   std::size_t next = 0;
   for (std::size_t s = 0; s < sets; ++s) {
@@ -413,10 +422,7 @@ Expected<std::vector<PostureModes>> read_mode_sets(const h5::Node& root, const s
     auto dir = direction_code(*group, "set_direction", s, (*direction)[s]);
     if (!dir) return tl::unexpected(dir.error());
     result[s].direction = *dir;
-    for (int k = 0; k < (*count)[s]; ++k, ++next) {
-      result[s].modes.push_back(
-          Mode{(*f_hz)[next], (*zeta)[next], (*mass)[next], (*stiffness)[next], (*residue)[next]});
-    }
+    for (int k = 0; k < (*count)[s]; ++k, ++next) result[s].modes.push_back(columns->mode(next));
   }
   return result;
 }
@@ -438,25 +444,11 @@ Expected<std::vector<PostureShapedModes>> read_shaped_mode_sets(const h5::Node& 
   if (!posture) return tl::unexpected(posture.error());
   auto count = read_column<std::int32_t>(*group, "set_mode_count", sets, {"1"});
   if (!count) return tl::unexpected(count.error());
-  std::uint64_t total = 0;
-  for (std::size_t k = 0; k < count->size(); ++k) {
-    if ((*count)[k] < 0) {
-      return fail(group->where("set_mode_count") + "row " + std::to_string(k) + ": negative count");
-    }
-    total += static_cast<std::uint64_t>((*count)[k]);
-  }
-  auto f_hz = read_column<double>(*group, "natural_frequency_hz", total, {"Hz"});
-  if (!f_hz) return tl::unexpected(f_hz.error());
-  auto zeta = read_column<double>(*group, "damping_ratio", total, {"1"});
-  if (!zeta) return tl::unexpected(zeta.error());
-  auto mass = read_column<double>(*group, "modal_mass_kg", total, {"kg"});
-  if (!mass) return tl::unexpected(mass.error());
-  auto stiffness = read_column<double>(*group, "stiffness_n_per_m", total, {"N/m"});
-  if (!stiffness) return tl::unexpected(stiffness.error());
-  auto residue = read_column<std::complex<double>>(*group, "residue", total, {"m/(N*s)"});
-  if (!residue) return tl::unexpected(residue.error());
+  auto columns = read_mode_columns(*group, *count);
+  if (!columns) return tl::unexpected(columns.error());
   auto shape = group->read<double>("shape", 2, {"1"});
   if (!shape) return tl::unexpected(shape.error());
+  const std::size_t total = columns->f_hz.size();
   if (shape->dims[0] != total || shape->dims[1] != 3) {
     return fail(group->where("shape") + "expected " + std::to_string(total) + " x 3, found " +
                 std::to_string(shape->dims[0]) + " x " + std::to_string(shape->dims[1]));
@@ -467,8 +459,7 @@ Expected<std::vector<PostureShapedModes>> read_shaped_mode_sets(const h5::Node& 
     result[s].posture_index = (*posture)[s];
     for (int k = 0; k < (*count)[s]; ++k, ++next) {
       ShapedMode m;
-      m.mode =
-          Mode{(*f_hz)[next], (*zeta)[next], (*mass)[next], (*stiffness)[next], (*residue)[next]};
+      m.mode = columns->mode(next);
       m.shape = Eigen::Vector3d(shape->values[3 * next], shape->values[3 * next + 1],
                                 shape->values[3 * next + 2]);
       if (!m.shape.allFinite() || !(m.shape.norm() > 0.0)) {
