@@ -19,6 +19,8 @@
 
 namespace redmill::cellsim {
 namespace {
+
+using redmill::testing::slurp;
 std::filesystem::path shipped() { return testing::datasets_dir() / "paper_cell" / "campaign.h5"; }
 
 PaperCampaignOptions small_options() {
@@ -209,13 +211,6 @@ TEST(PaperCampaign, ShippedCampaignIsTheDocumentedSyntheticCampaign) {
   }
   const auto robot = robot::parse_robot_toml(c.robot.text, "campaign robot");
   ASSERT_TRUE(robot.has_value()) << robot.error().message;
-}
-
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 TEST(PaperCampaign, ShippedToolPathAndRobotFilesAreTheGeneratorsOutput) {

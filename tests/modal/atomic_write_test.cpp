@@ -12,13 +12,7 @@ namespace redmill {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using redmill::testing::slurp;
 
 std::size_t entries_in(const fs::path& folder) {
   std::size_t n = 0;
@@ -33,7 +27,7 @@ TEST(AtomicWrite, ReplacesTheTargetWhole) {
   testing::TemporaryFolder folder;
   ASSERT_TRUE(write_text_atomically(folder / "a.txt", "old"));
   ASSERT_TRUE(write_text_atomically(folder / "a.txt", "new content"));
-  EXPECT_EQ(read_text(folder / "a.txt"), "new content");
+  EXPECT_EQ(slurp(folder / "a.txt"), "new content");
   EXPECT_EQ(entries_in(folder.path()), 1u);
 }
 
@@ -45,7 +39,7 @@ TEST(AtomicWrite, InjectedFailureBeforeRenameKeepsOldFileAndLeavesNoTemporary) {
   auto result = write_text_atomically(folder / "a.txt", "new", options);
   ASSERT_FALSE(result);
   EXPECT_NE(result.error().message.find("a.txt"), std::string::npos);
-  EXPECT_EQ(read_text(folder / "a.txt"), "old");
+  EXPECT_EQ(slurp(folder / "a.txt"), "old");
   EXPECT_EQ(entries_in(folder.path()), 1u);
 }
 
@@ -58,7 +52,7 @@ TEST(AtomicWrite, FailingWriterKeepsOldFile) {
   });
   ASSERT_FALSE(result);
   EXPECT_NE(result.error().message.find("disk full"), std::string::npos);
-  EXPECT_EQ(read_text(folder / "a.txt"), "old");
+  EXPECT_EQ(slurp(folder / "a.txt"), "old");
   EXPECT_EQ(entries_in(folder.path()), 1u);
 }
 

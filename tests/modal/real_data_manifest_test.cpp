@@ -16,13 +16,7 @@ namespace redmill {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using redmill::testing::slurp;
 
 Expected<ResolvedPose> joint_angles_as_given(const ManifestPose& pose) {
   ResolvedPose r;

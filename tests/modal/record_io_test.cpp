@@ -15,6 +15,7 @@ namespace redmill {
 namespace {
 
 namespace fs = std::filesystem;
+using redmill::testing::slurp;
 
 ImpactRecord small_record() {
   auto r = testing::simulate_hit(testing::two_dof_system(), {{0.002, 0.002, 80.0}}, 4096.0, 512,
@@ -27,11 +28,6 @@ ImpactRecord small_record() {
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void expect_error(const Expected<std::vector<ImpactRecord>>& result,
@@ -91,7 +87,7 @@ TEST(RecordIo, BadNpyAndUnknownExtension) {
   auto record = small_record();
   const fs::path path = folder / "hit.npy";
   ASSERT_TRUE(write_record_npy(path, record));
-  std::string bytes = read_text(path);
+  std::string bytes = slurp(path);
   // Sample 10 of the force row -> NaN.
   const double nan = std::nan("");
   std::string patched = bytes;
@@ -135,7 +131,7 @@ TEST(FrfCsv, WritesTheInterfaceHeaderAndReadsBack) {
   frf.windows.force_window_fraction = 0.125;
   frf.averages = 4;
   ASSERT_TRUE(write_frf_csv(folder / "frf.csv", frf));
-  const std::string text = read_text(folder / "frf.csv");
+  const std::string text = slurp(folder / "frf.csv");
   EXPECT_EQ(text.rfind("# redmill FRF\n# form = mobility\n# units = (m/s)/N\n", 0), 0u) << text;
   EXPECT_NE(text.find("\n# exp_window_decay_per_s = 11.75\nf_hz,re,im,coherence\n"),
             std::string::npos)
@@ -280,7 +276,7 @@ TEST(Uff58, BadRecordNamesFileRecordAndLine) {
   testing::TemporaryFolder folder;
   const fs::path path = folder / "hits.uff";
   ASSERT_TRUE(write_uff58(path, uff_functions_from_record(small_record())));
-  const std::string text = read_text(path);
+  const std::string text = slurp(path);
   // Break a value in the second dataset's data (record 12).
   std::string broken = text;
   const std::size_t second = broken.find("    -1\n    58\n", 10);
@@ -317,7 +313,7 @@ TEST(Uff58, BadRecordNamesFileRecordAndLine) {
   UffWriteOptions binary;
   binary.binary = true;
   ASSERT_TRUE(write_uff58(path, uff_functions_from_record(small_record()), binary));
-  const std::string bytes = read_text(path);
+  const std::string bytes = slurp(path);
   write_text(path, bytes.substr(0, bytes.size() / 3));
   r = read_uff58(path);
   ASSERT_FALSE(r);

@@ -25,6 +25,9 @@ namespace redmill::robotprog::testing {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
 
+using redmill::testing::slurp;
+using redmill::testing::write_file;
+
 inline const std::vector<std::string>& bundled_robots() {
   static const std::vector<std::string> names{"abb_irb2400", "abb_irb6640_185_280",
                                               "kuka_kr6r700sixx"};
@@ -39,18 +42,6 @@ inline robot::Robot load_robot(const std::string& name) {
   auto robot = robot::read_robot_toml(robot_file(name));
   if (!robot) ADD_FAILURE() << robot.error().message;
   return robot ? *robot : robot::Robot{};
-}
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-inline void write_file(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
 }
 
 inline std::string g10(double v) {

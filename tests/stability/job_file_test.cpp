@@ -13,51 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/example_job.hpp"
 #include "tests/support/schema_doc.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::stability {
 namespace {
 
-// The example of docs/interface.md, "Job files".
-const char* const kInterfaceExample = R"(
-[tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0            # optional
-
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8      # radial (normal) coefficient
-
-[cut]
-milling = "slot"           # "up" | "down" | "slot"
-radial_depth_mm = 6.0      # or: radial_immersion = 0.05  (a_e / D)
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_per_tooth_mm = 0.008  # or: feed_mm_per_min = 120
-
-# modes of the tool tip, per direction; several modes allowed per direction
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6  # or: modal_mass_kg = ...
-
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-
-[lobes]
-rpm_min = 2000
-rpm_max = 12000
-rpm_points = 400
-depth_max_mm = 10.0
-
-[sdm]
-order = 1                  # 0: the paper's zeroth-order delay interpolation; 1: first-order SDM
-steps = 40                 # intervals per tooth period
-)";
+// The example job, with comments (a documented example written as a user would).
+const std::string kInterfaceExample = redmill::testing::example_job();
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 namespace redmill::testing {
 
@@ -33,6 +35,17 @@ unsigned test_seed(unsigned fallback) {
 int test_count(int fallback) {
   const char* text = std::getenv("REDMILL_TEST_COUNT");
   return text ? std::atoi(text) : fallback;
+}
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
 }
 
 }  // namespace redmill::testing

@@ -27,4 +27,8 @@ std::filesystem::path source_dir();
 unsigned test_seed(unsigned fallback);
 int test_count(int fallback);
 
+// The whole file as bytes ("" when it cannot be read), and `text` written as the whole file.
+std::string slurp(const std::filesystem::path& path);
+void write_file(const std::filesystem::path& path, const std::string& text);
+
 }  // namespace redmill::testing

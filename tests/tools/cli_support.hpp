@@ -11,21 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/example_job.hpp"
 #include "tests/support/program_run.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace redmill::testing {
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-inline void write_file(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 inline bool have_gnuplot() {
   const char* path = std::getenv("PATH");
@@ -56,36 +46,11 @@ inline std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   return rows;
 }
 
-// A 3-tooth 6 mm slot on two 250 Hz modes; lobes.depth_max_mm = 0.6 mm is below the 1.3 mm
-// lobe peak near 4900 rpm, so some speeds are stable up to the cap.
-inline constexpr const char* kStabilityJob = R"(
-[tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0
-
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-
-[cut]
-milling = "slot"
-radial_depth_mm = 6.0
-spindle_rpm = 5000
-axial_depth_mm = 0.2
-feed_per_tooth_mm = 0.008
-)";
-inline constexpr const char* kModes = R"(
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-
+// The example job's slot (tests/support/example_job.hpp) 0.2 mm deep on its two 250 Hz modes;
+// lobes.depth_max_mm = 0.6 mm is below the 1.3 mm lobe peak near 4900 rpm, so some speeds are
+// stable up to the cap. kStabilityJob: the cut tables; kModes: the modes and [lobes].
+inline const std::string kStabilityJob = example_cut_tables("0.2");
+inline const std::string kModes = std::string(kExampleModes) + R"(
 [lobes]
 rpm_min = 2000
 rpm_max = 12000

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/example_job.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tools/cli_support.hpp"
 
@@ -46,44 +47,18 @@ void expect_no_temporaries(const fs::path& dir) {
 
 std::string ds(const std::string& rel) { return (datasets_dir() / rel).string(); }
 
-// The example job of docs/interface.md (3-tooth 6 mm slot, two 250 Hz modes).
-const char* kExampleJob = R"(
-[tool]
-teeth = 3
-diameter_mm = 6.0
-helix_deg = 0.0
+// The example job (3-tooth 6 mm slot, two 250 Hz modes) with 12 lobe speeds.
+const std::string kExampleJob = redmill::testing::example_job(12);
 
-[material]
-kt_n_per_mm2 = 1661.8
-kr_n_per_mm2 = 1240.8
-
-[cut]
-milling = "slot"
-radial_depth_mm = 6.0
-spindle_rpm = 5000
-axial_depth_mm = 1.0
-feed_per_tooth_mm = 0.008
-
-[[modes.x]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-
-[[modes.y]]
-f_hz = 250.0
-zeta = 0.04
-stiffness_n_per_m = 5.0e6
-
-[lobes]
-rpm_min = 2000
-rpm_max = 12000
-rpm_points = 12
-depth_max_mm = 10.0
-
-[sdm]
-order = 1
-steps = 40
-)";
+// An optimizer job for the bundled robot and `map` along path.csv: the example job's tool and cut
+// tables (its modes left out: the map predicts them), [sdm] at first order and 20 steps, then
+// `tables` (e.g. [lobes]), [path], and `gamma`: the [gamma] keys and any table after them.
+std::string optimizer_job(const std::string& map, const std::string& tables,
+                          const std::string& gamma) {
+  return "robot = \"" + ds("paper_cell/robot.toml") + "\"\nmap = \"" + map + "\"\n" +
+         kExampleJob.substr(0, kExampleJob.find("[[modes.x]]")) + "[sdm]\norder = 1\nsteps = 20\n" +
+         tables + "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\n" + gamma;
+}
 
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
@@ -663,14 +638,9 @@ TEST_F(CliMap, OptimizeSmallJob) {
   TemporaryFolder tmp;
   write_file(tmp / "path.csv",
              "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n935.0,-65.0,121.2,0,0,1\n");
-  std::string job = kExampleJob;
-  // Modes come from the map; keep the tool and cut tables.
-  job = job.substr(0, job.find("[[modes.x]]")) +
-        "[sdm]\norder = 1\nsteps = 20\n[lobes]\nrpm_points = 12\n";
-  job = "robot = \"" + ds("paper_cell/robot.toml") + "\"\nmap = \"" + map_path().string() + "\"\n" +
-        job +
-        "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -30\nmax_deg = 30\nstep_deg = "
-        "15\nobjective = \"dri\"\nsmooth = true\n";
+  const std::string job = optimizer_job(
+      map_path().string(), "[lobes]\nrpm_points = 12\n",
+      "min_deg = -30\nmax_deg = 30\nstep_deg = 15\nobjective = \"dri\"\nsmooth = true\n");
   write_file(tmp / "job.toml", job);
   const ProgramRun r = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << describe(r) << "\njob:\n" << job;
@@ -725,13 +695,9 @@ TEST_F(CliMap, OptimizeReadsTheDriTable) {
   TemporaryFolder tmp;
   write_file(tmp / "path.csv",
              "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n935.0,-65.0,121.2,0,0,1\n");
-  std::string job = kExampleJob;
-  job = job.substr(0, job.find("[[modes.x]]")) +
-        "[sdm]\norder = 1\nsteps = 20\n[lobes]\nrpm_points = 12\n";
-  job = "robot = \"" + ds("paper_cell/robot.toml") + "\"\nmap = \"" + map_path().string() + "\"\n" +
-        job +
-        "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -30\nmax_deg = 30\nstep_deg = "
-        "30\n\n[dri]\ndefinition = \"literal\"\n";
+  const std::string job = optimizer_job(
+      map_path().string(), "[lobes]\nrpm_points = 12\n",
+      "min_deg = -30\nmax_deg = 30\nstep_deg = 30\n\n[dri]\ndefinition = \"literal\"\n");
   write_file(tmp / "job.toml", job);
   const ProgramRun r = run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
@@ -783,11 +749,9 @@ TEST_F(CliMap, KinSweepMapGammaPlotAndOptimizeChooseTheSameJoints) {
                  "--point-mm", "935.0,-95.0,121.2", "--axis", "0,0,1", "--out", "map.csv"}));
   ASSERT_EQ(map.exit_code, 0) << describe(map);
   write_file(tmp / "path.csv", "x_mm,y_mm,z_mm,i,j,k\n935.0,-95.0,121.2,0,0,1\n");
-  std::string job = kExampleJob;
-  job = job.substr(0, job.find("[[modes.x]]")) + "[sdm]\norder = 1\nsteps = 20\n";
-  job = "robot = \"" + robot + "\"\nmap = \"" + map_path().string() + "\"\n" + job +
-        "\n[path]\ncl_file = \"path.csv\"\n\n[gamma]\nmin_deg = -40\nmax_deg = 40\nstep_deg = "
-        "10\nobjective = \"dri\"\nsmooth = false\n";
+  const std::string job = optimizer_job(
+      map_path().string(), "",
+      "min_deg = -40\nmax_deg = 40\nstep_deg = 10\nobjective = \"dri\"\nsmooth = false\n");
   write_file(tmp / "job.toml", job);
   const ProgramRun optimize =
       run_redmill(tmp.path(), {"optimize", "--job", "job.toml", "--out", "out"});

@@ -16,6 +16,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using redmill::testing::slurp;
 
 // Spelled in pieces so that this file does not contain what it looks for.
 const std::vector<std::string>& outside_names() {
@@ -52,19 +53,12 @@ std::vector<fs::path> repository_files(const fs::path& root) {
   return files;
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // "file:line: mentions NAME" for every mention of a name outside the repository.
 std::vector<std::string> outside_references(const fs::path& root) {
   std::vector<std::string> found;
   for (const auto& file : repository_files(root)) {
     if (!is_text_file(file) || fs::file_size(file) > (4u << 20)) continue;
-    const std::string text = read_text(file);
+    const std::string text = slurp(file);
     if (text.find('\0') != std::string::npos) continue;  // binary
     std::istringstream lines(text);
     int number = 0;
@@ -90,7 +84,7 @@ std::vector<std::string> broken_links(const fs::path& root) {
   static const std::regex kScheme("^[A-Za-z][A-Za-z0-9+.-]*:");
   for (const auto& file : repository_files(root)) {
     if (file.extension() != ".md") continue;
-    std::istringstream lines(read_text(file));
+    std::istringstream lines(slurp(file));
     bool fenced = false;
     int number = 0;
     for (std::string line; std::getline(lines, line);) {

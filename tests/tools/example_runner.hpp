@@ -18,13 +18,6 @@
 
 namespace redmill::testing {
 
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Counts the numbers of a JSON value; a null (what a non-finite number becomes) fails unless
 // `allow_null` (a kinematics-only plan has no spectral radius: "not computed").
 inline void expect_finite_json(const nlohmann::json& j, const std::string& where, int& numbers,
@@ -80,7 +73,7 @@ inline void run_example(const std::string& name, const std::vector<std::string>&
   for (const auto& file : outputs) {
     const auto path = out / file;
     ASSERT_TRUE(std::filesystem::exists(path)) << name << ": " << file << " not written";
-    const std::string text = read_text(path);
+    const std::string text = slurp(path);
     if (path.extension() == ".json") {
       const auto j = nlohmann::json::parse(text, nullptr, false);
       ASSERT_FALSE(j.is_discarded()) << file << " is not JSON";

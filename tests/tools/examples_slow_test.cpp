@@ -29,11 +29,11 @@ std::vector<std::vector<std::string>> table(const std::string& text) {
 void expect_apt_slots_planned(const std::filesystem::path& out) {
   std::vector<std::string> apt_lines(1);
   {
-    std::istringstream in(read_text(source_dir() / "datasets" / "paper_cell" / "slots.apt"));
+    std::istringstream in(slurp(source_dir() / "datasets" / "paper_cell" / "slots.apt"));
     for (std::string line; std::getline(in, line);) apt_lines.push_back(line);
   }
   for (const char* file : {"plan.csv", "gamma_sweep.csv"}) {
-    const auto rows = table(read_text(out / file));
+    const auto rows = table(slurp(out / file));
     ASSERT_GT(rows.size(), 1u) << file;
     std::map<std::string, std::size_t> at;
     for (std::size_t c = 0; c < rows[0].size(); ++c) at[rows[0][c]] = c;

@@ -2,7 +2,6 @@
 // docs/interface.md as sections per command: each heading's section runs to the next heading of
 // the same or a higher level; a heading belongs to the command it names (`redmill kin fk`).
 // Shared by the tests that compare the doc with the registered commands and with real outputs.
-#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -101,13 +100,6 @@ inline std::string section_text(const std::string& markdown, const std::string& 
     if (s.path == command) return joined(s.lines);
   }
   return {};
-}
-
-inline std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 }  // namespace redmill::testing

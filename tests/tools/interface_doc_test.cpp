@@ -23,6 +23,7 @@ namespace {
 using redmill::testing::joined;
 using redmill::testing::Section;
 using redmill::testing::sections_of;
+using redmill::testing::slurp;
 
 struct Registered {
   std::vector<std::string> commands;                        // "redmill kin fk", in order
@@ -114,13 +115,6 @@ std::vector<std::string> check_doc(const Registered& registered, const std::stri
   return problems;
 }
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string run_listing() {
   const redmill::testing::TemporaryFolder folder;
   const auto listing = redmill::testing::run_redmill(folder.path(), {"--list-interface"});
@@ -136,7 +130,7 @@ TEST(InterfaceDoc, EveryRegisteredCommandAndOptionIsDocumented) {
         << command << " missing from redmill --list-interface";
   }
   const auto doc_path = redmill::testing::source_dir() / "docs" / "interface.md";
-  const std::string doc = read_text(doc_path);
+  const std::string doc = slurp(doc_path);
   ASSERT_FALSE(doc.empty()) << doc_path << ": missing or empty";
   const auto problems = check_doc(registered, doc);
   std::string report;

@@ -23,8 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using redmill::testing::ProgramRun;
-using redmill::testing::read_text_file;
 using redmill::testing::run_redmill;
+using redmill::testing::slurp;
 using redmill::testing::TemporaryFolder;
 
 // The identifiers inside the backtick spans of a text.
@@ -57,7 +57,7 @@ void collect_keys(const json& j, std::set<std::string>& keys) {
 class InterfaceOutputs : public ::testing::Test {
  protected:
   void SetUp() override {
-    doc_ = read_text_file((redmill::testing::source_dir() / "docs" / "interface.md").string());
+    doc_ = slurp((redmill::testing::source_dir() / "docs" / "interface.md").string());
     ASSERT_FALSE(doc_.empty()) << "docs/interface.md missing";
   }
 
@@ -144,14 +144,13 @@ TEST_F(InterfaceOutputs, MillingCommands) {
   const ProgramRun lobes =
       run_redmill(tmp_.path(), {"lobes", "--job", job.string(), "--out", "lobes.csv"});
   ASSERT_EQ(lobes.exit_code, 0) << lobes.err;
-  expect_csv_documented("redmill lobes", "LOBES.csv",
-                        read_text_file((tmp_ / "lobes.csv").string()));
+  expect_csv_documented("redmill lobes", "LOBES.csv", slurp((tmp_ / "lobes.csv").string()));
 
   const ProgramRun dri =
       run_redmill(tmp_.path(), {"dri", "--job", job.string(), "--profile", "p.csv"});
   ASSERT_EQ(dri.exit_code, 0) << dri.err;
   expect_json_documented("redmill dri", "result JSON", dri.out);
-  expect_csv_documented("redmill dri", "PROFILE.csv", read_text_file((tmp_ / "p.csv").string()));
+  expect_csv_documented("redmill dri", "PROFILE.csv", slurp((tmp_ / "p.csv").string()));
 }
 
 TEST_F(InterfaceOutputs, KinematicsCommands) {
@@ -228,11 +227,10 @@ TEST_F(InterfaceOutputs, CampaignAndMapCommands) {
       {"optimize", "--job", "optimize.toml", "--out", "o", "--no-plots", "--threads", "1"});
   ASSERT_EQ(optimize.exit_code, 0) << optimize.out << optimize.err;
   expect_json_documented("redmill optimize", "summary.json",
-                         read_text_file((tmp_ / "o" / "summary.json").string()));
+                         slurp((tmp_ / "o" / "summary.json").string()));
   expect_csv_documented("redmill optimize", "gamma_sweep.csv",
-                        read_text_file((tmp_ / "o" / "gamma_sweep.csv").string()));
-  expect_csv_documented("redmill optimize", "plan.csv",
-                        read_text_file((tmp_ / "o" / "plan.csv").string()));
+                        slurp((tmp_ / "o" / "gamma_sweep.csv").string()));
+  expect_csv_documented("redmill optimize", "plan.csv", slurp((tmp_ / "o" / "plan.csv").string()));
 }
 
 TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
@@ -243,7 +241,7 @@ TEST_F(InterfaceOutputs, OrientedCampaignAndMap) {
   ASSERT_EQ(generate.exit_code, 0) << generate.err;
   expect_json_documented("redmill campaign generate", "standard output", generate.out);
   expect_json_documented("redmill campaign generate", "ground truth",
-                         read_text_file((tmp_ / "gt.json").string()));
+                         slurp((tmp_ / "gt.json").string()));
   const ProgramRun process =
       run_redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
   ASSERT_EQ(process.exit_code, 0) << process.err;
@@ -283,7 +281,7 @@ TEST_F(InterfaceOutputs, CampaignGenerateProcessFrfAndFit) {
   ASSERT_EQ(generate.exit_code, 0) << generate.err;
   expect_json_documented("redmill campaign generate", "standard output", generate.out);
   expect_json_documented("redmill campaign generate", "ground truth",
-                         read_text_file((tmp_ / "gt.json").string()));
+                         slurp((tmp_ / "gt.json").string()));
 
   const ProgramRun process =
       run_redmill(tmp_.path(), {"campaign", "process", "c.h5", "--out", "p.h5", "--threads", "1"});
@@ -294,8 +292,8 @@ TEST_F(InterfaceOutputs, CampaignGenerateProcessFrfAndFit) {
       run_redmill(tmp_.path(), {"frf", "--input", "p.h5", "--posture", "0", "--direction", "x",
                                 "--out", "frf.csv", "--report", "r.json"});
   ASSERT_EQ(frf.exit_code, 0) << frf.err;
-  expect_json_documented("redmill frf", "report", read_text_file((tmp_ / "r.json").string()));
-  expect_csv_documented("redmill frf", "FRF CSV", read_text_file((tmp_ / "frf.csv").string()));
+  expect_json_documented("redmill frf", "report", slurp((tmp_ / "r.json").string()));
+  expect_csv_documented("redmill frf", "FRF CSV", slurp((tmp_ / "frf.csv").string()));
 
   const ProgramRun fit =
       run_redmill(tmp_.path(), {"fit", "--frf", "frf.csv", "--band-hz", "150:1600"});

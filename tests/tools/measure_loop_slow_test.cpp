@@ -17,12 +17,12 @@ namespace redmill::testing {
 namespace {
 
 nlohmann::json read_json(const std::filesystem::path& file) {
-  return nlohmann::json::parse(read_text(file));
+  return nlohmann::json::parse(slurp(file));
 }
 
 // gamma_deg per point_id of a plan.csv.
 std::map<int, double> planned_gamma(const std::filesystem::path& file) {
-  std::istringstream in(read_text(file));
+  std::istringstream in(slurp(file));
   std::string line;
   std::getline(in, line);  // header: point_id,gamma_deg,...
   std::map<int, double> out;

@@ -30,7 +30,7 @@ std::string optimize_with_campaign(const TemporaryFolder& tmp, const std::string
       run_redmill(tmp.path(), {"optimize", "--no-plots", "--job", (tmp / (name + ".toml")).string(),
                                "--out", out.string()});
   EXPECT_EQ(optimized.exit_code, 0) << describe(optimized);
-  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"), nullptr, false);
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"), nullptr, false);
   EXPECT_TRUE(summary.is_object());
   return summary.is_object() ? summary.value("map_source", std::string()) : std::string();
 }
