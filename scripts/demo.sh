@@ -11,8 +11,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j "$(nproc)" --target redmill
 out=${1:-out}
 mkdir -p "$out"
-echo "== redmill campaign summary datasets/paper_cell/campaign.h5"
-./build/tools/redmill campaign summary datasets/paper_cell/campaign.h5 --out "$out/campaign_summary.json"
+# optimize first: it replaces its output folder whole and refuses one that holds other files.
 echo "== redmill optimize --out $out"
 ./build/tools/redmill optimize --out "$out"
-echo "== results in $out/: plan.csv, gamma_sweep.csv, summary.json, result.h5 and plots"
+echo "== redmill campaign summary datasets/paper_cell/campaign.h5"
+./build/tools/redmill campaign summary datasets/paper_cell/campaign.h5 --out "$out/campaign_summary.json"
+echo "== results in $out/: plan.csv, gamma_sweep.csv, summary.json, result.h5, plots and campaign_summary.json"
