@@ -74,12 +74,7 @@ TEST(OrientedModes, AxisShapesReproduceTheDiagonalModel) {
   diagonal.modes.y = {stiffness_mode(1100.0, 0.015, 2.0e6), stiffness_mode(1900.0, 0.02, 6.0e6)};
   diagonal.cut.feed_per_tooth_m = 0.1e-3;
   diagonal = *validated(diagonal);
-  MillingJob oriented = diagonal;
-  oriented.modes.x.clear();
-  oriented.modes.y.clear();
-  oriented.modes.oriented =
-      modal_model_from_directions(diagonal.modes.x, diagonal.modes.y, {}, "milling").modes;
-  oriented = *validated(oriented);
+  MillingJob oriented = testing::with_modes_as_shapes(diagonal);
   for (const SdmOrder order : {SdmOrder::kZeroth, SdmOrder::kFirst}) {
     for (const double depth : {0.5e-3, 2e-3}) {
       EXPECT_NEAR(rho(oriented, depth, order), rho(diagonal, depth, order), 1e-13);

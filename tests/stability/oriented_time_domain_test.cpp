@@ -80,12 +80,7 @@ TEST(OrientedTimeDomain, AxisShapesReproduceTheDiagonalModel) {
   diagonal.modes.x = {stiffness_mode(922.0, 0.011, 1.34e6)};
   diagonal.modes.y = {stiffness_mode(1100.0, 0.015, 2.0e6), stiffness_mode(1900.0, 0.02, 6.0e6)};
   diagonal = *validated(diagonal);
-  MillingJob oriented = diagonal;
-  oriented.modes.x.clear();
-  oriented.modes.y.clear();
-  oriented.modes.oriented =
-      modal_model_from_directions(diagonal.modes.x, diagonal.modes.y, {}, "milling").modes;
-  oriented = *validated(oriented);
+  const MillingJob oriented = testing::with_modes_as_shapes(diagonal);
   for (const bool forced : {true, false}) {
     SCOPED_TRACE(forced);
     TimeDomainOptions options;

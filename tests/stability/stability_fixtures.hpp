@@ -89,6 +89,15 @@ inline ModalModel coupled_model() {
   return model;
 }
 
+// `diagonal`'s per-direction modes as modes with shapes along x and y, validated.
+inline MillingJob with_modes_as_shapes(MillingJob diagonal) {
+  diagonal.modes.oriented =
+      modal_model_from_directions(diagonal.modes.x, diagonal.modes.y, {}, "milling").modes;
+  diagonal.modes.x.clear();
+  diagonal.modes.y.clear();
+  return *validated(diagonal);
+}
+
 // `job` on the modes of `milling_frame` (a model in the milling frame: x feed, y normal),
 // validated.
 inline MillingJob with_model(MillingJob job, const ModalModel& milling_frame) {
