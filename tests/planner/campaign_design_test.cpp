@@ -9,7 +9,6 @@
 #include "cellsim/paper_campaign.hpp"
 #include "cellsim/paper_cell.hpp"
 #include "modal/constants.hpp"
-#include "tests/planner/paper_cell_path.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace redmill::planner {
@@ -17,10 +16,17 @@ namespace {
 
 struct Cell {
   cellsim::PaperCell cell = cellsim::paper_cell();
-  std::vector<ClPoint> path = testing::paper_cell_path(cell);
+  std::vector<ClPoint> path;
   CampaignDesignOptions options;
 
   Cell() {
+    for (const auto& p : cell.points) {
+      ClPoint point;
+      point.id = p.id;
+      point.position_m = p.position_m;
+      point.axis = Eigen::Vector3d::UnitZ();
+      path.push_back(point);
+    }
     options.gamma.gamma_min_rad = deg_to_rad(-40.0);
     options.gamma.gamma_max_rad = deg_to_rad(40.0);
     options.gamma.gamma_step_rad = deg_to_rad(5.0);

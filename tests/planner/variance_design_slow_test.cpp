@@ -7,7 +7,6 @@
 #include "cellsim/paper_cell.hpp"
 #include "modal/constants.hpp"
 #include "planner/campaign_design.hpp"
-#include "tests/planner/paper_cell_path.hpp"
 #include "tests/planner/paper_cut.hpp"
 
 namespace redmill::planner {
@@ -15,12 +14,18 @@ namespace {
 
 struct Cell {
   cellsim::PaperCell cell = cellsim::paper_cell();
-  std::vector<ClPoint> path = testing::paper_cell_path(cell);
+  std::vector<ClPoint> path;
   CampaignDesignOptions options;
   idw::PostureMap map;
   std::vector<DesignedPosture> nodes;  // every reachable node
 
   Cell() {
+    for (const auto& p : cell.points) {
+      ClPoint point;
+      point.id = p.id;
+      point.position_m = p.position_m;
+      path.push_back(point);
+    }
     options.gamma.gamma_min_rad = deg_to_rad(-40.0);
     options.gamma.gamma_max_rad = deg_to_rad(40.0);
     options.gamma.gamma_step_rad = deg_to_rad(10.0);
