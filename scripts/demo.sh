@@ -10,10 +10,11 @@ bash scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j "$(nproc)" --target redmill
 out=${1:-out}
-mkdir -p "$out"
-# optimize first: it replaces its output folder whole and refuses one that holds other files.
+# The campaign first, on the terminal: optimize replaces its output folder whole and refuses one
+# that holds files of anything else, so nothing but optimize writes into it (a second run of this
+# script then replaces the first's results).
+echo "== redmill campaign summary datasets/paper_cell/campaign.h5"
+./build/tools/redmill campaign summary datasets/paper_cell/campaign.h5
 echo "== redmill optimize --out $out"
 ./build/tools/redmill optimize --out "$out"
-echo "== redmill campaign summary datasets/paper_cell/campaign.h5"
-./build/tools/redmill campaign summary datasets/paper_cell/campaign.h5 --out "$out/campaign_summary.json"
-echo "== results in $out/: plan.csv, gamma_sweep.csv, summary.json, result.h5, plots and campaign_summary.json"
+echo "== results in $out/: plan.csv, gamma_sweep.csv, summary.json, result.h5 and plots"

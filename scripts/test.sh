@@ -19,6 +19,11 @@ cmake --build build -j "$jobs"
 step "Release tests"
 (cd build && ctest -j "$jobs" --output-on-failure --timeout 900)
 
+step "the README's demo command, twice (the second run replaces the first's results)"
+bash scripts/demo.sh build/demo-out > build/demo-run1.log
+bash scripts/demo.sh build/demo-out > build/demo-run2.log
+test -s build/demo-out/plan.csv && test -s build/demo-out/summary.json
+
 step "AddressSanitizer + UndefinedBehaviorSanitizer build"
 # Without MPI (docs/mpi.md): OpenMPI's own start-up allocations are LeakSanitizer noise, the runs
 # over ranks are slow tests (not built here), the planner's sharing is tested without MPI
