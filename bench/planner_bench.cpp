@@ -112,7 +112,8 @@ void Path100GpUncertaintyRatio(benchmark::State& state) {
   options.threads = 1;
   options.extrapolation = planner::Extrapolation::kFlag;
   double seconds[2] = {0.0, 0.0};
-  int solved = 0, screened = 0, competing = 0;
+  options.hull_margin = state.range(0) != 0;
+  int solved = 0, screened = 0, competing = 0, margins = 0;
   for (auto _ : state) {
     for (int with = 0; with < 2; ++with) {
       if (with == 1) inputs.mode_draws = planner::mode_draws_from_map(s.gp_map, 32);
@@ -129,6 +130,7 @@ void Path100GpUncertaintyRatio(benchmark::State& state) {
           if (c.stability_draws_evaluated == 32) ++solved;
           if (c.stability_draws_evaluated > 0 && c.stability_draws_evaluated < 32) ++screened;
           if (c.objective_draws > 0) ++competing;
+          if (std::isfinite(c.extrapolation_margin)) ++margins;
         }
       }
     }
@@ -139,6 +141,7 @@ void Path100GpUncertaintyRatio(benchmark::State& state) {
   state.counters["nodes_all_draws_solved"] = solved;
   state.counters["nodes_screened"] = screened;
   state.counters["nodes_objective_drawn"] = competing;
+  state.counters["nodes_with_extrapolation_margin"] = margins;
 }
 
 // Baseline: one thread on a 100-point path (same per-node work), for the threading ratio.
@@ -148,7 +151,13 @@ void Path1000TwoThreads(benchmark::State& state) { run(state, 1000, 2); }
 
 BENCHMARK(Path100OneThread)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(Path100TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(Path100GpUncertaintyRatio)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// Argument: GammaSearchOptions::hull_margin (1 = the default, 0 = off).
+BENCHMARK(Path100GpUncertaintyRatio)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK(Path1000TwoThreads)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace

@@ -151,6 +151,7 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
                        const GammaSearchOptions& options, stability::SdmWorkspace& workspace,
                        const ResponseEvaluator& response, NoteSet& notes, GammaCandidate& candidate,
                        SweepStats& stats, bool model_only = false) {
+  robot::JointVector hull_q = candidate.q;
   auto modes = inputs.modes(candidate.q);  // base frame
   if (!modes) {
     candidate.reason = Constraint::kModel;
@@ -165,6 +166,8 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
                                            reach.relative_sd > options.max_map_relative_sd);
     candidate.sample_box_excess_rad = reach.sample_box_excess_rad;
     candidate.outside_sample_box = reach.sample_box_excess_rad > options.sample_box_margin_rad;
+    candidate.sample_hull_distance_rad = reach.sample_hull_distance_rad;
+    hull_q = reach.hull_nearest_q;
   }
   if (!modes->x.empty()) {
     candidate.stiffness_n_per_m[0] = modes->x.front().stiffness_n_per_m;
@@ -228,12 +231,30 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
   candidate.spectral_radius = sdm->spectral_radius;
   candidate.stable = sdm->spectral_radius < 1.0;
   if (inputs.mode_draws && options.uncertainty_draws > 0) {
+    if (options.hull_margin && candidate.stable &&
+        candidate.sample_hull_distance_rad > GammaSearchOptions::kHullToleranceRad) {
+      if (auto margin = extrapolation_margin(inputs.modes, hull_q, cut.frame, cut.job, options,
+                                             workspace, candidate);
+          !margin) {
+        candidate.reason = Constraint::kModel;
+        candidate.detail = "the map at the samples' hull: " + margin.error().message;
+        return;
+      }
+    }
     if (auto drawn = evaluate_stability_draws(inputs.mode_draws, cut.frame, cut.job, options,
                                               workspace, candidate);
         !drawn) {
       candidate.reason = Constraint::kModel;
       candidate.detail = drawn.error().message;
       return;
+    }
+    if (std::isfinite(candidate.extrapolation_margin) && !probably_stable(candidate, options)) {
+      GammaCandidate plain = candidate;
+      plain.extrapolation_margin = std::numeric_limits<double>::quiet_NaN();
+      if (evaluate_stability_draws(inputs.mode_draws, cut.frame, cut.job, options, workspace,
+                                   plain)) {
+        candidate.margin_refused = probably_stable(plain, options);
+      }
     }
   }
   if (!candidate.stable || !probably_stable(candidate, options)) {
@@ -755,6 +776,10 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
       point.removed[static_cast<int>(row[g].reason)] += row[g].feasible() ? 0 : 1;
       plan.extrapolated_nodes += row[g].extrapolated ? 1 : 0;
       plan.outside_sample_box_nodes += row[g].outside_sample_box ? 1 : 0;
+      plan.outside_sample_hull_nodes +=
+          row[g].sample_hull_distance_rad > GammaSearchOptions::kHullToleranceRad ? 1 : 0;
+      plan.margin_nodes += std::isfinite(row[g].extrapolation_margin) ? 1 : 0;
+      plan.margin_refused_nodes += row[g].margin_refused ? 1 : 0;
       plan.low_probability_nodes += row[g].reason == Constraint::kUnstable && row[g].stable ? 1 : 0;
       if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
     }

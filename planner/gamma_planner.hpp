@@ -83,6 +83,10 @@ struct MapReach {
   // its joints is below the samples' smallest or above their largest angle of that joint (rad,
   // no wrapping); 0 inside the box.
   double sample_box_excess_rad = 0.0;
+  // How far the posture lies outside the convex hull of the samples' joint vectors (map metric,
+  // rad; planner/sample_hull.hpp), 0 inside, and the hull's point nearest it (q inside).
+  double sample_hull_distance_rad = 0.0;
+  robot::JointVector hull_nearest_q = robot::JointVector::Zero();
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
 
@@ -152,6 +156,18 @@ struct GammaSearchOptions {
   // kOutsideBoxStabilityProbability (>= 0).
   double sample_box_margin_rad = deg_to_rad(360.0);  // off by default (no node is that far out)
   static constexpr double kOutsideBoxStabilityProbability = 0.25;
+  // The extrapolation margin (docs/design.md "Uncertainty to the decision"): at a node outside
+  // the convex hull of the map's samples (MapReach::sample_hull_distance_rad above
+  // kHullToleranceRad) whose point prediction is stable, the map is also asked at the hull's
+  // nearest point; the change of the spectral radius between the two, |rho(q) - rho(q_hull)|,
+  // is what the prediction owes to extrapolation, and a draw counts as stable only when its rho
+  // plus that margin is below 1. Draws only (point values are not changed). false = off.
+  bool hull_margin = true;
+  // Closer to the hull than this (map metric) a node is taken as inside: the sag of the path's
+  // posture surface between dense samples, where the margin is negligible (measured at most
+  // 0.07 per degree of hull distance on the synthetic cell) and one more SDM solve per node
+  // would not be.
+  static constexpr double kHullToleranceRad = deg_to_rad(0.25);
   // Uncertainty to the decision (PlannerInputs::mode_draws, planner/node_uncertainty.hpp): joint
   // posterior draws of the modes per node (0 = off; else >= 2, at most kMaxUncertaintyDraws).
   int uncertainty_draws = 32;
@@ -205,6 +221,14 @@ struct GammaCandidate {
   // GammaSearchOptions::sample_box_margin_rad.
   double sample_box_excess_rad = std::numeric_limits<double>::quiet_NaN();
   bool outside_sample_box = false;
+  // MapReach::sample_hull_distance_rad (NaN when not evaluated), the point spectral radius at the
+  // hull's nearest point and the extrapolation margin |rho - hull rho| (NaN when not computed:
+  // inside the hull, point-unstable, without draws or with GammaSearchOptions::hull_margin off).
+  double sample_hull_distance_rad = std::numeric_limits<double>::quiet_NaN();
+  double hull_spectral_radius = std::numeric_limits<double>::quiet_NaN();
+  double extrapolation_margin = std::numeric_limits<double>::quiet_NaN();
+  // The margin took the stability probability below the minimum; without it the node met it.
+  bool margin_refused = false;
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for
@@ -293,6 +317,12 @@ struct GammaPlan {
   // them whose stability probability was capped (GammaSearchOptions::sample_box_margin_rad).
   int outside_sample_box_nodes = 0;
   int capped_probability_nodes = 0;
+  // Nodes outside the samples' convex hull, those given an extrapolation margin, and those of
+  // them the margin made infeasible (stability probability below the minimum, reason kUnstable,
+  // that would have met it without the margin: counted in low_probability_nodes too).
+  int outside_sample_hull_nodes = 0;
+  int margin_nodes = 0;
+  int margin_refused_nodes = 0;
   SweepStats sweep;
 
   std::string brief_report() const;

@@ -76,6 +76,9 @@ Expected<void> evaluate_stability_draws(const ModeDrawsAtPosture& mode_draws,
   const int n = static_cast<int>(draws->size());
   if (n < 2) return fail("map: fewer than two posterior draws");
   const double rho_point = candidate.spectral_radius;
+  // A draw is stable when its rho plus the extrapolation margin is below 1.
+  const double limit =
+      1.0 - (std::isfinite(candidate.extrapolation_margin) ? candidate.extrapolation_margin : 0.0);
   std::vector<double> rho(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
   auto solve = [&](int i) -> Expected<void> {
     auto drawn = draw_job((*draws)[static_cast<std::size_t>(i)], frame, job);
@@ -92,10 +95,10 @@ Expected<void> evaluate_stability_draws(const ModeDrawsAtPosture& mode_draws,
     if (auto ok = solve(i); !ok) return ok;
     const double r = rho[static_cast<std::size_t>(i)];
     squares += (r - rho_point) * (r - rho_point);
-    same_side = same_side && ((r < 1.0) == (rho_point < 1.0));
+    same_side = same_side && ((r < limit) == (rho_point < limit));
   }
   const double spread = std::sqrt(squares / pilot);
-  const bool decided = same_side && std::abs(rho_point - 1.0) > kScreenSpread * spread;
+  const bool decided = same_side && std::abs(rho_point - limit) > kScreenSpread * spread;
   int evaluated = pilot;
   if (!decided) {
     // Early exit once the node cannot reach the minimum probability: more unstable draws than
@@ -103,29 +106,48 @@ Expected<void> evaluate_stability_draws(const ModeDrawsAtPosture& mode_draws,
     const int allowed_unstable =
         n - static_cast<int>(std::ceil(options.min_stability_probability * n - 1e-9));
     int unstable = 0;
-    for (int i = 0; i < pilot; ++i) unstable += rho[static_cast<std::size_t>(i)] < 1.0 ? 0 : 1;
+    for (int i = 0; i < pilot; ++i) unstable += rho[static_cast<std::size_t>(i)] < limit ? 0 : 1;
     for (int i = pilot; i < n && unstable <= allowed_unstable; ++i) {
       if (auto ok = solve(i); !ok) return ok;
-      unstable += rho[static_cast<std::size_t>(i)] < 1.0 ? 0 : 1;
+      unstable += rho[static_cast<std::size_t>(i)] < limit ? 0 : 1;
       evaluated = i + 1;
     }
   }
   // Draws not solved after an early exit count as unstable (the node is infeasible anyway).
-  candidate.draw_stable.assign(static_cast<std::size_t>(n), decided && rho_point < 1.0);
-  int stable = decided && rho_point < 1.0 ? n : 0;
+  candidate.draw_stable.assign(static_cast<std::size_t>(n), decided && rho_point < limit);
+  int stable = decided && rho_point < limit ? n : 0;
   double sum = 0.0;
   for (int i = 0; i < evaluated; ++i) {
     const double r = rho[static_cast<std::size_t>(i)];
     sum += r;
     if (!decided) {
-      candidate.draw_stable[static_cast<std::size_t>(i)] = r < 1.0;
-      stable += r < 1.0 ? 1 : 0;
+      candidate.draw_stable[static_cast<std::size_t>(i)] = r < limit;
+      stable += r < limit ? 1 : 0;
     }
   }
   candidate.spectral_radius_mean = sum / evaluated;
   // After an early exit the unsolved draws count as unstable: a lower bound, below the minimum.
   candidate.stability_probability = static_cast<double>(stable) / n;
   candidate.stability_draws_evaluated = evaluated;
+  return {};
+}
+
+Expected<void> extrapolation_margin(const ModesAtPosture& modes, const robot::JointVector& hull_q,
+                                    const CuttingFrame& frame, const stability::MillingJob& job,
+                                    const GammaSearchOptions& options,
+                                    stability::SdmWorkspace& workspace, GammaCandidate& candidate) {
+  auto at_hull = modes(hull_q);
+  if (!at_hull) return tl::unexpected(at_hull.error());
+  auto hull_job = draw_job(*at_hull, frame, job);
+  if (!hull_job) return tl::unexpected(hull_job.error());
+  // Started from the node's own dominant eigenvector (the workspace's last solve): the hull point
+  // is near the node, so is its map.
+  stability::SdmOptions sdm_options = options.sdm;
+  sdm_options.warm_start = true;
+  auto sdm = stability::sdm_stability(*hull_job, sdm_options, workspace);
+  if (!sdm) return tl::unexpected(sdm.error());
+  candidate.hull_spectral_radius = sdm->spectral_radius;
+  candidate.extrapolation_margin = std::abs(candidate.spectral_radius - sdm->spectral_radius);
   return {};
 }
 

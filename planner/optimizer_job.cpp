@@ -87,6 +87,10 @@ FileSchema make_schema() {
             .at_least(0.0)
             .doc("GP map: a node whose joints leave the samples' joint box by more than this is "
                  "outside it; its stability probability is capped at 0.25"),
+        K("hull_margin", KeyType::kBoolean)
+            .fallback(g.hull_margin ? "true" : "false")
+            .doc("GP map: beyond the samples' convex hull a draw is stable only with the "
+                 "extrapolation margin |rho(q) - rho(nearest hull point)| below 1"),
         K("uncertainty_draws", KeyType::kInteger)
             .fallback(std::to_string(g.uncertainty_draws))
             .at_least(0)
@@ -154,17 +158,18 @@ Expected<void> assign_deg(Expected<std::optional<double>> read, double& target_r
 
 Expected<void> read_gamma(const TomlTable& t, GammaSearchOptions& o) {
   if (auto ok = t.check_keys(); !ok) return ok;
-  for (auto ok : {assign_deg(t.real("min_deg"), o.gamma_min_rad),
-                  assign_deg(t.real("max_deg"), o.gamma_max_rad),
-                  assign_deg(t.real("step_deg"), o.gamma_step_rad),
-                  assign_deg(t.real("max_joint_jump_deg"), o.max_joint_jump_rad),
-                  assign(t.integer("threads"), o.threads), assign(t.boolean("smooth"), o.smooth),
-                  assign(t.boolean("dynamics"), o.dynamics),
-                  assign(t.boolean("warm_start"), o.sdm.warm_start),
-                  assign(t.real("reuse_tolerance"), o.sdm.reuse_tolerance),
-                  assign(t.integer("adaptive_stride"), o.adaptive_stride),
-                  assign(t.real("adaptive_rho_tolerance"), o.adaptive_rho_tolerance),
-                  assign(t.real("adaptive_dri_tolerance"), o.adaptive_dri_tolerance)}) {
+  for (auto ok :
+       {assign_deg(t.real("min_deg"), o.gamma_min_rad),
+        assign_deg(t.real("max_deg"), o.gamma_max_rad),
+        assign_deg(t.real("step_deg"), o.gamma_step_rad),
+        assign_deg(t.real("max_joint_jump_deg"), o.max_joint_jump_rad),
+        assign(t.integer("threads"), o.threads), assign(t.boolean("smooth"), o.smooth),
+        assign(t.boolean("dynamics"), o.dynamics), assign(t.boolean("hull_margin"), o.hull_margin),
+        assign(t.boolean("warm_start"), o.sdm.warm_start),
+        assign(t.real("reuse_tolerance"), o.sdm.reuse_tolerance),
+        assign(t.integer("adaptive_stride"), o.adaptive_stride),
+        assign(t.real("adaptive_rho_tolerance"), o.adaptive_rho_tolerance),
+        assign(t.real("adaptive_dri_tolerance"), o.adaptive_dri_tolerance)}) {
     if (!ok) return ok;
   }
   // Per degree in the file, per radian inside.

@@ -6,9 +6,9 @@ namespace {
 // A new field of one of these types must be added to put() and get() below (else a run over
 // several processes would lose it): the sizes are those of today's fields on x86-64 libstdc++.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(GammaCandidate) == 560, "GammaCandidate changed: update plan_codec.cpp");
+static_assert(sizeof(GammaCandidate) == 592, "GammaCandidate changed: update plan_codec.cpp");
 static_assert(sizeof(PointPlan) == 56, "PointPlan changed: update plan_codec.cpp");
-static_assert(sizeof(GammaPlan) == 368, "GammaPlan changed: update plan_codec.cpp");
+static_assert(sizeof(GammaPlan) == 376, "GammaPlan changed: update plan_codec.cpp");
 static_assert(sizeof(ClPoint) == 96, "ClPoint changed: update plan_codec.cpp");
 static_assert(sizeof(PlacementOutcome) == 304, "PlacementOutcome changed: update plan_codec.cpp");
 #endif
@@ -106,6 +106,10 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.extrapolated);
   out.put(c.sample_box_excess_rad);
   out.put(c.outside_sample_box);
+  out.put(c.sample_hull_distance_rad);
+  out.put(c.hull_spectral_radius);
+  out.put(c.extrapolation_margin);
+  out.put(c.margin_refused);
   out.put(c.spectral_radius_mean);
   out.put(c.stability_probability);
   out.put(c.objective_mean);
@@ -138,6 +142,10 @@ void get(ByteReader& in, GammaCandidate& c) {
   in.get(c.extrapolated);
   in.get(c.sample_box_excess_rad);
   in.get(c.outside_sample_box);
+  in.get(c.sample_hull_distance_rad);
+  in.get(c.hull_spectral_radius);
+  in.get(c.extrapolation_margin);
+  in.get(c.margin_refused);
   in.get(c.spectral_radius_mean);
   in.get(c.stability_probability);
   in.get(c.objective_mean);
@@ -179,6 +187,9 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   out.put(plan.low_probability_nodes);
   out.put(plan.outside_sample_box_nodes);
   out.put(plan.capped_probability_nodes);
+  out.put(plan.outside_sample_hull_nodes);
+  out.put(plan.margin_nodes);
+  out.put(plan.margin_refused_nodes);
   out.put(plan.sweep);
 }
 
@@ -208,6 +219,9 @@ void get(ByteReader& in, GammaPlan& plan) {
   in.get(plan.low_probability_nodes);
   in.get(plan.outside_sample_box_nodes);
   in.get(plan.capped_probability_nodes);
+  in.get(plan.outside_sample_hull_nodes);
+  in.get(plan.margin_nodes);
+  in.get(plan.margin_refused_nodes);
   in.get(plan.sweep);
 }
 

@@ -80,7 +80,8 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       << kPathColumns
       << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
          "stability_probability,objective_mean,objective_sd,interpolated,sample_box_excess_deg,"
-         "outside_sample_box\n";
+         "outside_sample_box,sample_hull_distance_deg,hull_spectral_radius,extrapolation_margin,"
+         "margin_refused\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -109,7 +110,12 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       // The sampled joint box (empty where the map was not asked).
       const bool boxed = std::isfinite(c.sample_box_excess_rad);
       out << ',' << number(rad_to_deg(c.sample_box_excess_rad)) << ','
-          << (boxed ? format_bool(c.outside_sample_box) : "") << '\n';
+          << (boxed ? format_bool(c.outside_sample_box) : "");
+      // The samples' convex hull and the extrapolation margin (empty where not computed).
+      const bool margin = std::isfinite(c.extrapolation_margin);
+      out << ',' << number(rad_to_deg(c.sample_hull_distance_rad)) << ','
+          << number(c.hull_spectral_radius) << ',' << number(c.extrapolation_margin) << ','
+          << (margin ? format_bool(c.margin_refused) : "") << '\n';
     }
   }
   return out.str();
@@ -191,6 +197,10 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["sample_box_margin_deg"] = rad_to_deg(options.sample_box_margin_rad);
   root["outside_sample_box_nodes"] = plan.outside_sample_box_nodes;
   root["capped_probability_nodes"] = plan.capped_probability_nodes;
+  root["hull_margin"] = options.hull_margin;
+  root["outside_sample_hull_nodes"] = plan.outside_sample_hull_nodes;
+  root["margin_nodes"] = plan.margin_nodes;
+  root["margin_refused_nodes"] = plan.margin_refused_nodes;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;
   root["message"] = plan.message;

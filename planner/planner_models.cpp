@@ -5,6 +5,7 @@
 #include <string>
 
 #include "idw/posterior_draws.hpp"
+#include "planner/sample_hull.hpp"
 
 namespace redmill::planner {
 
@@ -29,11 +30,16 @@ ModesAtPosture modes_from_map(const idw::PostureMap& map) {
 
 ReachAtPosture reach_from_map(const idw::PostureMap& map) {
   const robot::JointVector low = map.joint_min_rad(), high = map.joint_max_rad();
-  return [&map, low, high](const robot::JointVector& q) {
+  std::vector<robot::JointVector> samples;
+  for (const auto& s : map.samples()) samples.push_back(s.q_rad);
+  return [&map, low, high, samples](const robot::JointVector& q) {
     const idw::MapPrediction prediction = map.predict(q);
     MapReach reach;
     reach.sample_box_excess_rad =
         std::max(0.0, std::max((low - q).maxCoeff(), (q - high).maxCoeff()));
+    const HullDistance hull = distance_to_sample_hull(samples, q, map.settings().idw.metric);
+    reach.sample_hull_distance_rad = hull.distance_rad;
+    reach.hull_nearest_q = hull.nearest_q;
     reach.nearest_sample_distance_rad = prediction.nearest_distance_rad;
     reach.far = prediction.far;
     if (map.settings().method == idw::MapMethod::kGaussianProcess) {

@@ -11,7 +11,8 @@ namespace redmill::planner {
 // direction is an error. The map must outlive the function.
 ModesAtPosture modes_from_map(const idw::PostureMap& map);
 
-// The map's reach at q: nearest-sample distance, far flag and (GP) largest relative sd.
+// The map's reach at q: nearest-sample distance, far flag, (GP) largest relative sd, the excess
+// beyond the samples' joint box and the distance to their convex hull with its nearest point.
 ReachAtPosture reach_from_map(const idw::PostureMap& map);
 
 // Joint posterior draws of the modes at q (idw/posterior_draws.hpp: `draws` per posture, the same

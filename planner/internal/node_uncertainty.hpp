@@ -9,8 +9,10 @@
 // value, every draw is counted on that side without being solved (the probability is then 0 or
 // 1); otherwise the draws are solved in order until the node can no longer reach
 // min_stability_probability (more unstable draws than it allows: early exit) or all are.
-// stability_probability = the fraction of the draws with rho < 1, the unsolved draws of an early
-// exit counted as unstable (a lower bound, below the minimum exactly when the node fails it).
+// With an extrapolation margin m (extrapolation_margin below) "rho < 1" reads "rho + m < 1"
+// throughout. stability_probability = the fraction of the draws with rho < 1, the unsolved draws of
+// an early exit counted as unstable (a lower bound, below the minimum exactly when the node fails
+// it).
 //
 // Objective (draw_objectives, after the sweep): the response of every stable draw of the nodes
 // that compete for their point's optimum (feasible, point objective within kCompetingMargin of the
@@ -36,6 +38,15 @@ Expected<void> evaluate_stability_draws(const ModeDrawsAtPosture& mode_draws,
                                         const GammaSearchOptions& options,
                                         stability::SdmWorkspace& workspace,
                                         GammaCandidate& candidate);
+
+// The extrapolation margin of a node outside the samples' hull (GammaSearchOptions::hull_margin):
+// the point spectral radius with the map's modes at hull_q (the hull's point nearest the node) in
+// the node's cut, and |rho - that|; sets hull_spectral_radius and extrapolation_margin, which
+// evaluate_stability_draws then applies. Errors: the map or the SDM failing there.
+Expected<void> extrapolation_margin(const ModesAtPosture& modes, const robot::JointVector& hull_q,
+                                    const CuttingFrame& frame, const stability::MillingJob& job,
+                                    const GammaSearchOptions& options,
+                                    stability::SdmWorkspace& workspace, GammaCandidate& candidate);
 
 // True unless the candidate has a stability probability below the options' minimum.
 bool probably_stable(const GammaCandidate& candidate, const GammaSearchOptions& options);

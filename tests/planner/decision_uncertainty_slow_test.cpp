@@ -73,11 +73,11 @@ PlannerInputs map_inputs(const Cell& c, int draws) {
   return inputs;
 }
 
+// The default options (extrapolation margin on, sample-box cap off), every node evaluated.
 GammaSearchOptions flag_options(int threads) {
   GammaSearchOptions options;
   options.threads = threads;
-  options.extrapolation = Extrapolation::kFlag;     // every node evaluated
-  options.sample_box_margin_rad = deg_to_rad(0.1);  // cap every node beyond the sampled box
+  options.extrapolation = Extrapolation::kFlag;
   return options;
 }
 
@@ -99,6 +99,7 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
   const double edges[] = {0.0, 0.05, 0.5, 0.95, 1.0 + 1e-12};
   int count[4] = {}, truly_stable[4] = {};
   int nodes = 0, truly_unstable = 0, outside = 0;
+  double worst_margin = 0.0, most_probable_unstable = 0.0;
   for (std::size_t p = 0; p < plan->candidates.size(); ++p) {
     for (std::size_t g = 0; g < plan->candidates[p].size(); ++g) {
       const auto& node = plan->candidates[p][g];
@@ -114,32 +115,43 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
       const bool inside = (node.q.array() >= c.map.joint_min_rad().array() - 1e-9).all() &&
                           (node.q.array() <= c.map.joint_max_rad().array() + 1e-9).all();
       if (!inside) ++outside;
-      // Beyond the sampled box (by more than the margin) the probability is capped.
-      EXPECT_EQ(node.outside_sample_box,
-                node.sample_box_excess_rad > flag_options(2).sample_box_margin_rad);
-      if (node.outside_sample_box) {
-        EXPECT_LE(node.stability_probability, GammaSearchOptions::kOutsideBoxStabilityProbability);
+      // The extrapolation margin: every point-stable node farther than the tolerance from the
+      // samples' hull has one, the change of rho from the hull's nearest point; no other node.
+      const bool beyond = node.sample_hull_distance_rad > GammaSearchOptions::kHullToleranceRad;
+      EXPECT_EQ(std::isfinite(node.extrapolation_margin), beyond && node.stable)
+          << "point " << c.path[p].id << " gamma " << rad_to_deg(node.gamma_rad);
+      if (std::isfinite(node.extrapolation_margin)) {
+        EXPECT_NEAR(node.extrapolation_margin,
+                    std::abs(node.spectral_radius - node.hull_spectral_radius), 1e-15);
+        worst_margin = std::max(worst_margin, node.extrapolation_margin);
       }
+      EXPECT_FALSE(node.outside_sample_box);  // the box cap is off by default
       if (rho_true >= 1.0) {
         ++truly_unstable;
+        most_probable_unstable = std::max(most_probable_unstable, node.stability_probability);
         // Every truly unstable node, inside the campaign's joint box or beyond it.
         EXPECT_LT(node.stability_probability, 0.5)
             << "point " << c.path[p].id << " gamma " << rad_to_deg(node.gamma_rad) << ": true rho "
             << rho_true << ", predicted " << node.spectral_radius << ", "
             << node.stability_draws_evaluated << " draws solved, map relative sd "
-            << node.map_relative_sd << ", box excess " << rad_to_deg(node.sample_box_excess_rad)
-            << " deg, extrapolated " << node.extrapolated;
+            << node.map_relative_sd << ", hull distance "
+            << rad_to_deg(node.sample_hull_distance_rad) << " deg, extrapolation margin "
+            << node.extrapolation_margin << ", extrapolated " << node.extrapolated;
       }
     }
   }
   EXPECT_GT(nodes, 200);
   EXPECT_GT(truly_unstable, 20);  // the cut crosses the stability limit over the sweep
-  EXPECT_GT(plan->outside_sample_box_nodes, 0);  // gamma +-45 deg, beyond the sampled +-40
+  EXPECT_GT(outside, 0);          // gamma +-45 deg, beyond the sampled +-40
+  EXPECT_GT(plan->margin_nodes, 0);
+  EXPECT_GT(plan->margin_refused_nodes, 0);  // point 1 at gamma 45 deg among them
+  EXPECT_EQ(plan->outside_sample_box_nodes, 0);
   std::printf(
-      "calibration, 18 postures, %d nodes (%d truly unstable, %d outside the campaign's joint "
-      "box, %d of them beyond the margin, %d capped):\n",
-      nodes, truly_unstable, outside, plan->outside_sample_box_nodes,
-      plan->capped_probability_nodes);
+      "calibration, 18 postures, %d nodes (%d truly unstable, the most probable of them at %.3f; "
+      "%d outside the campaign's joint box; %d outside the samples' hull, %d of them with an "
+      "extrapolation margin, largest %.3f, %d made infeasible by it):\n",
+      nodes, truly_unstable, most_probable_unstable, outside, plan->outside_sample_hull_nodes,
+      plan->margin_nodes, worst_margin, plan->margin_refused_nodes);
   for (int b = 0; b < 4; ++b) {
     std::printf("  P in [%.2f, %.2f): %d nodes, %.3f truly stable\n", edges[b],
                 std::min(1.0, edges[b + 1]), count[b],
@@ -165,11 +177,12 @@ TEST(DecisionUncertainty, ScreenedAndEarlyExitNodesAgreeWithSolvingEveryDraw) {
   const GammaSearchOptions options = flag_options(2);
   auto plan = plan_gamma(inputs, options);
   ASSERT_TRUE(plan.has_value());
-  int checked = 0;
+  int checked = 0, with_margin = 0;
   for (std::size_t p = 0; p < plan->candidates.size(); ++p) {
     const CuttingFrame frame = cutting_frame(c.cell.robot, plan->path[p]);
     for (const auto& node : plan->candidates[p]) {
       if (!std::isfinite(node.stability_probability)) continue;
+      with_margin += std::isfinite(node.extrapolation_margin) ? 1 : 0;
       auto draws = inputs.mode_draws(node.q);
       ASSERT_TRUE(draws.has_value());
       int stable = 0;
@@ -180,13 +193,12 @@ TEST(DecisionUncertainty, ScreenedAndEarlyExitNodesAgreeWithSolvingEveryDraw) {
         job.modes = projected->modes;
         auto sdm = stability::sdm_stability(job, options.sdm);
         ASSERT_TRUE(sdm.has_value());
-        stable += sdm->spectral_radius < 1.0 ? 1 : 0;
+        // With an extrapolation margin a draw is stable when rho + margin < 1.
+        const double margin =
+            std::isfinite(node.extrapolation_margin) ? node.extrapolation_margin : 0.0;
+        stable += sdm->spectral_radius + margin < 1.0 ? 1 : 0;
       }
-      // Beyond the sampled joint box the reported probability is capped.
-      const double exact =
-          node.outside_sample_box
-              ? std::min(stable / 32.0, GammaSearchOptions::kOutsideBoxStabilityProbability)
-              : stable / 32.0;
+      const double exact = stable / 32.0;
       if (node.stability_draws_evaluated == 32) {
         EXPECT_DOUBLE_EQ(node.stability_probability, exact);
       } else {
@@ -205,6 +217,34 @@ TEST(DecisionUncertainty, ScreenedAndEarlyExitNodesAgreeWithSolvingEveryDraw) {
     }
   }
   EXPECT_GT(checked, 30);
+  EXPECT_GT(with_margin, 3);
+}
+
+// The sample-box cap (`sample_box_margin_deg`, off by default) still caps when it is set.
+TEST(DecisionUncertainty, TheSampleBoxCapCapsEveryNodeBeyondTheMargin) {
+  const Cell& c = cell18();
+  PlannerInputs inputs = map_inputs(c, 32);
+  inputs.path.resize(3);
+  GammaSearchOptions options = flag_options(2);
+  options.sample_box_margin_rad = deg_to_rad(0.1);
+  auto plan = plan_gamma(inputs, options);
+  ASSERT_TRUE(plan.has_value());
+  int outside = 0;
+  for (const auto& row : plan->candidates) {
+    for (const auto& node : row) {
+      if (!std::isfinite(node.sample_box_excess_rad)) continue;
+      EXPECT_EQ(node.outside_sample_box,
+                node.sample_box_excess_rad > options.sample_box_margin_rad);
+      if (!node.outside_sample_box) continue;
+      ++outside;
+      if (std::isfinite(node.stability_probability)) {
+        EXPECT_LE(node.stability_probability, GammaSearchOptions::kOutsideBoxStabilityProbability);
+        EXPECT_FALSE(node.feasible());
+      }
+    }
+  }
+  EXPECT_GE(outside, 3);  // gamma 45 deg at the three points, beyond the sampled 40
+  EXPECT_EQ(plan->outside_sample_box_nodes, outside);
 }
 
 TEST(DecisionUncertainty, ResultsDoNotDependOnTheThreadsAndTheQuantileIsAboveTheMean) {

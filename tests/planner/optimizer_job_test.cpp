@@ -126,13 +126,14 @@ TEST(OptimizerJob, ErrorsNameFileKeyAndValue) {
             "job.toml: gamma.step_deg = 0: must lie in (0, 360]");
   EXPECT_EQ(error_of(replaced(t, "objective = \"ra\"", "objective = \"chatter\"")),
             "job.toml: gamma.objective = \"chatter\": must be \"dri\", \"ra\" or \"sle\"");
-  EXPECT_EQ(error_of(replaced(t, "threads = 3", "treads = 3")),
-            "job.toml: gamma.treads = 3: unknown key (valid keys of [gamma]: min_deg, max_deg, "
-            "step_deg, objective, smooth, joint_jump_weight_per_deg, max_joint_jump_deg, threads, "
-            "extrapolation, max_map_relative_sd, sample_box_margin_deg, uncertainty_draws, "
-            "min_stability_probability, objective_quantile, dynamics, warm_start, reuse_tolerance, "
-            "adaptive_stride, "
-            "adaptive_rho_tolerance, adaptive_dri_tolerance)");
+  EXPECT_EQ(
+      error_of(replaced(t, "threads = 3", "treads = 3")),
+      "job.toml: gamma.treads = 3: unknown key (valid keys of [gamma]: min_deg, max_deg, "
+      "step_deg, objective, smooth, joint_jump_weight_per_deg, max_joint_jump_deg, threads, "
+      "extrapolation, max_map_relative_sd, sample_box_margin_deg, hull_margin, uncertainty_draws, "
+      "min_stability_probability, objective_quantile, dynamics, warm_start, reuse_tolerance, "
+      "adaptive_stride, "
+      "adaptive_rho_tolerance, adaptive_dri_tolerance)");
   EXPECT_EQ(error_of(replaced(t, "adaptive_stride = 6", "adaptive_stride = 0")),
             "job.toml: gamma.adaptive_stride = 0: must lie in [1, 1024]");
   EXPECT_EQ(error_of(replaced(t, "reuse_tolerance = 2e-5", "reuse_tolerance = 0.5")),
@@ -181,6 +182,12 @@ TEST(OptimizerJob, UncertaintyKeysAreReadAndCheckedNamingFileKeyAndValue) {
   ASSERT_TRUE(margin) << margin.error().message;
   EXPECT_NEAR(margin->options.sample_box_margin_rad, deg_to_rad(3.0), 1e-15);
   EXPECT_NEAR(defaults->options.sample_box_margin_rad, deg_to_rad(360.0), 1e-15);
+  EXPECT_TRUE(defaults->options.hull_margin);
+  auto no_margin = parse(replaced(t, "threads = 3", "threads = 3\nhull_margin = false"));
+  ASSERT_TRUE(no_margin) << no_margin.error().message;
+  EXPECT_FALSE(no_margin->options.hull_margin);
+  EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nhull_margin = 1")),
+            "job.toml: gamma.hull_margin = 1: must be true or false");
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nobjective_quantile = 0.2")),
             "job.toml: gamma.objective_quantile = 0.2: must be 0 (the mean) or in [0.5, 1)");
   EXPECT_EQ(error_of(replaced(t, "threads = 3", "threads = 3\nuncertainty_draws = 1")),
