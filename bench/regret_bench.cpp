@@ -9,13 +9,17 @@
 //        and 40 among them)
 //   18r  18 postures drawn from the 135 (seed 1; >= 5 points, >= 3 gamma; gamma at most 30)
 //   d8, d12, d16, d20  `campaign design` from nothing: 8 maximin postures, then rounds of 4
-//        designed around what was measured
+//        designed around what was measured (maximin)
+//   v12, v16, v20  the same 8 maximin postures (d8), then rounds of 4 by the variance design on
+//        the auto map of what was measured (`campaign design --map M --job J`)
 // Every campaign is simulated on the cell (cellsim), processed as `campaign process` does and
 // mapped by each method: idw_paper (power 1, all samples), idw_cv (the cross-validated IDW
-// candidate), gp, auto (optimize's default). The plan is the demo's (15 points, gamma -45..45 by
-// 5, Table 2's cut, default options: smoothed, 32 draws for a GP map, P(stable) >= 0.95).
-//   build/bench/redmill_regret_bench [--cell-model diagonal|oriented] [--threads N]
-//       [--only CAMPAIGN] [--detail CAMPAIGN]    (CAMPAIGN: 135, 45, 18, 18s, 18r, d = the design)
+// candidate), gp, auto (optimize's default). The plan is the demo's (15 points fed along +y_base
+// as the slots of slots.apt, or along base x with --feed x; gamma -45..45 by 5, Table 2's cut,
+// default options: smoothed, 32 draws for a GP map, P(stable) >= 0.95, extrapolation margin).
+//   build/bench/redmill_regret_bench [--cell-model diagonal|oriented] [--feed x|y] [--threads N]
+//       [--only CAMPAIGN] [--detail CAMPAIGN]    (CAMPAIGN: 135, 45, 18, 18s, 18r, d, v = the
+//                                                 maximin and variance designs)
 // --detail prints, per point, the plan of the auto map against the truth.
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +41,7 @@ struct Row {
   std::vector<testing::RegretRun> runs;  // per method
   std::string auto_choice;
   double far_distance_deg = 0.0;  // the auto map's (automatic) far distance
+  int margin_refused = 0;         // nodes of the auto plan made infeasible by the margin
 };
 
 [[noreturn]] void die(const std::string& message) {
@@ -57,10 +62,13 @@ int main(int argc, char** argv) {
   int threads = 2;
   std::string detail;  // a campaign whose per-point plan to print (auto map)
   std::string only;    // run this campaign only
+  Eigen::Vector3d feed = testing::demo_feed();
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--cell-model" && (value == "diagonal" || value == "oriented")) {
       model = value == "oriented" ? cellsim::CellModel::kOriented : cellsim::CellModel::kDiagonal;
+    } else if (key == "--feed" && (value == "x" || value == "y")) {
+      feed = value == "x" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     } else if (key == "--only") {
       only = value;
     } else if (key == "--detail") {
@@ -68,9 +76,8 @@ int main(int argc, char** argv) {
     } else if (key == "--threads") {
       threads = std::atoi(value.c_str());
     } else {
-      die("usage: redmill_regret_bench [--cell-model diagonal|oriented] [--threads N] [--only "
-          "CAMPAIGN] "
-          "[--detail CAMPAIGN]");
+      die("usage: redmill_regret_bench [--cell-model diagonal|oriented] [--feed x|y] [--threads "
+          "N] [--only CAMPAIGN] [--detail CAMPAIGN]");
     }
   }
   const std::string bundled = std::string(REDMILL_SOURCE_DIR) + "/datasets/paper_cell/campaign.h5";
@@ -80,14 +87,14 @@ int main(int argc, char** argv) {
   if (model) cell.dynamics.model = *model;
   const planner::GammaSearchOptions options = testing::demo_options(cell, threads);
   const planner::GammaPlan truth =
-      need(testing::truth_sweep(cell, testing::truth_inputs(cell), options), "truth");
-  std::printf("cell model %s; truth: %zu points x %zu gamma\n",
-              cellsim::to_string(cell.dynamics.model), truth.candidates.size(),
-              truth.gammas_rad.size());
+      need(testing::truth_sweep(cell, testing::truth_inputs(cell, feed), options), "truth");
+  std::printf("cell model %s, feed along base %s; truth: %zu points x %zu gamma\n",
+              cellsim::to_string(cell.dynamics.model), feed.x() != 0.0 ? "x" : "y",
+              truth.candidates.size(), truth.gammas_rad.size());
 
   // What smoothing alone costs: the smoothed plan on the true modes.
   {
-    auto smoothed = need(planner::plan_gamma(testing::truth_inputs(cell),
+    auto smoothed = need(planner::plan_gamma(testing::truth_inputs(cell, feed),
                                              [&] {
                                                auto o = options;
                                                o.uncertainty_draws = 0;
@@ -113,8 +120,9 @@ int main(int argc, char** argv) {
         row.auto_choice = testing::chosen_method(map);
         row.far_distance_deg = rad_to_deg(map.far_distance_rad());
       }
-      row.runs.push_back(
-          need(testing::map_regret(cell, map, options, truth), name + " " + to_string(method)));
+      row.runs.push_back(need(testing::map_regret(cell, map, options, truth, feed),
+                              name + " " + to_string(method)));
+      if (method == RegretMap::kAuto) row.margin_refused = row.runs.back().margin_refused_nodes;
       if (name == detail && method == RegretMap::kAuto) {
         std::printf("%s, auto (%s):\n%s", name.c_str(), row.auto_choice.c_str(),
                     testing::regret_detail(row.runs.back().plan, truth).c_str());
@@ -166,20 +174,16 @@ int main(int argc, char** argv) {
                                                    "postures")),
              "18r"));
 
-  // Design rounds: 8 maximin postures from nothing, then 4 more per round around those measured.
-  planner::CampaignDesignOptions design;
-  design.gamma = options;
-  std::vector<cellsim::RequestedPosture> measured;
-  for (int budget : {8, 4, 4, 4}) {
-    if (!only.empty() && only[0] != 'd') break;
-    design.budget = budget;
-    const auto picked =
-        need(planner::design_campaign(cell.robot, testing::demo_path(cell), design), "design");
-    for (const auto& p : picked.postures) design.measured.push_back(p.q);
-    const auto requested = testing::requested_postures(picked.postures);
-    measured.insert(measured.end(), requested.begin(), requested.end());
-    add("d" + std::to_string(measured.size()),
-        need(testing::simulate_campaign(cell, measured), "design"));
+  // Design rounds: 8 maximin postures from nothing, then 4 more per round around those measured
+  // (maximin), or by the variance design on the auto map of those measured.
+  for (const auto kind : {testing::DesignRounds::kMaximin, testing::DesignRounds::kVariance}) {
+    const bool variance = kind == testing::DesignRounds::kVariance;
+    if (!only.empty() && only != (variance ? "v" : "d")) continue;
+    const auto rounds =
+        need(testing::design_rounds(cell, options, kind, {8, 4, 4, 4}, feed), "design");
+    for (std::size_t r = variance ? 1 : 0; r < rounds.size(); ++r) {
+      add((variance ? "v" : "d") + std::to_string(rounds[r].postures), rounds[r]);
+    }
   }
 
   std::printf(
@@ -187,7 +191,7 @@ int main(int argc, char** argv) {
       "points planned at a truly unstable gamma or at none\n");
   std::printf("%-8s %8s", "campaign", "postures");
   for (RegretMap m : methods) std::printf(" %16s", to_string(m));
-  std::printf("  auto chose  far distance\n");
+  std::printf("  auto chose  far distance  margin-refused nodes (auto)\n");
   for (const auto& row : rows) {
     std::printf("%-8s %8d", row.campaign.c_str(), row.postures);
     for (const auto& run : row.runs) {
@@ -198,7 +202,8 @@ int main(int argc, char** argv) {
                     lost > 0 ? ("!" + std::to_string(lost)).c_str() : "");
       std::printf(" %16s", text);
     }
-    std::printf("  %-10s  %.1f deg\n", row.auto_choice.c_str(), row.far_distance_deg);
+    std::printf("  %-10s  %.1f deg  %d\n", row.auto_choice.c_str(), row.far_distance_deg,
+                row.margin_refused);
   }
   return 0;
 }

@@ -167,6 +167,8 @@ void evaluate_dynamics(const PlannerInputs& inputs, const PointCut& cut, const C
     candidate.sample_box_excess_rad = reach.sample_box_excess_rad;
     candidate.outside_sample_box = reach.sample_box_excess_rad > options.sample_box_margin_rad;
     candidate.sample_hull_distance_rad = reach.sample_hull_distance_rad;
+    candidate.uncovered = reach.sample_hull_distance_rad >
+                          GammaCandidate::kUncoveredFarFraction * reach.far_distance_rad;
     hull_q = reach.hull_nearest_q;
   }
   if (!modes->x.empty()) {
@@ -780,9 +782,11 @@ Expected<GammaPlan> plan_gamma(const PlannerInputs& inputs, const GammaSearchOpt
           row[g].sample_hull_distance_rad > GammaSearchOptions::kHullToleranceRad ? 1 : 0;
       plan.margin_nodes += std::isfinite(row[g].extrapolation_margin) ? 1 : 0;
       plan.margin_refused_nodes += row[g].margin_refused ? 1 : 0;
+      point.uncovered_nodes += row[g].uncovered ? 1 : 0;
       plan.low_probability_nodes += row[g].reason == Constraint::kUnstable && row[g].stable ? 1 : 0;
       if (plan.gammas_rad[g] == 0.0) point.gamma_zero = g;
     }
+    plan.low_confidence_points += point.low_confidence() ? 1 : 0;
     point.per_point_best = per_point_best(row);
     if (point.per_point_best < 0) failures.push_back(describe_removed(inputs.path[p], row));
   }

@@ -87,6 +87,8 @@ struct MapReach {
   // rad; planner/sample_hull.hpp), 0 inside, and the hull's point nearest it (q inside).
   double sample_hull_distance_rad = 0.0;
   robot::JointVector hull_nearest_q = robot::JointVector::Zero();
+  // The map's far distance (map metric, rad; infinite when unknown).
+  double far_distance_rad = std::numeric_limits<double>::infinity();
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
 
@@ -229,6 +231,11 @@ struct GammaCandidate {
   double extrapolation_margin = std::numeric_limits<double>::quiet_NaN();
   // The margin took the stability probability below the minimum; without it the node met it.
   bool margin_refused = false;
+  // Farther from the samples' hull than half the map's far distance (kUncoveredFarFraction): the
+  // map's prediction here, objective included, is an extrapolation beyond what the sampling
+  // resolves (the point's plan is low confidence, PointPlan::uncovered_nodes).
+  bool uncovered = false;
+  static constexpr double kUncoveredFarFraction = 0.5;
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for
@@ -254,6 +261,10 @@ struct PointPlan {
   int gamma_zero = -1;          // the candidate at gamma = 0, if on the grid
   double joint_jump_rad = 0.0;  // from the previous point's chosen solution (0 for the first)
   std::array<int, kConstraintCount> removed{};  // candidates removed per constraint
+  // Nodes of the point with GammaCandidate::uncovered: the plan could not compare them with the
+  // chosen gamma on the map's evidence (a low-confidence point when > 0).
+  int uncovered_nodes = 0;
+  bool low_confidence() const { return uncovered_nodes > 0; }
 };
 
 // What a plan was made with, recorded in its outputs (plan_io.hpp) so that `redmill export` can
@@ -323,6 +334,7 @@ struct GammaPlan {
   int outside_sample_hull_nodes = 0;
   int margin_nodes = 0;
   int margin_refused_nodes = 0;
+  int low_confidence_points = 0;  // points with PointPlan::low_confidence()
   SweepStats sweep;
 
   std::string brief_report() const;

@@ -7,8 +7,8 @@ namespace {
 // several processes would lose it): the sizes are those of today's fields on x86-64 libstdc++.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(GammaCandidate) == 592, "GammaCandidate changed: update plan_codec.cpp");
-static_assert(sizeof(PointPlan) == 56, "PointPlan changed: update plan_codec.cpp");
-static_assert(sizeof(GammaPlan) == 376, "GammaPlan changed: update plan_codec.cpp");
+static_assert(sizeof(PointPlan) == 64, "PointPlan changed: update plan_codec.cpp");
+static_assert(sizeof(GammaPlan) == 384, "GammaPlan changed: update plan_codec.cpp");
 static_assert(sizeof(ClPoint) == 96, "ClPoint changed: update plan_codec.cpp");
 static_assert(sizeof(PlacementOutcome) == 304, "PlacementOutcome changed: update plan_codec.cpp");
 #endif
@@ -52,6 +52,7 @@ void put(ByteWriter& out, const PointPlan& point) {
   out.put(point.gamma_zero);
   out.put(point.joint_jump_rad);
   out.put(point.removed);
+  out.put(point.uncovered_nodes);
 }
 
 void get(ByteReader& in, PointPlan& point) {
@@ -61,6 +62,7 @@ void get(ByteReader& in, PointPlan& point) {
   in.get(point.gamma_zero);
   in.get(point.joint_jump_rad);
   in.get(point.removed);
+  in.get(point.uncovered_nodes);
 }
 
 void put(ByteWriter& out, const std::string& text) { out.put(text); }
@@ -110,6 +112,7 @@ void put(ByteWriter& out, const GammaCandidate& c) {
   out.put(c.hull_spectral_radius);
   out.put(c.extrapolation_margin);
   out.put(c.margin_refused);
+  out.put(c.uncovered);
   out.put(c.spectral_radius_mean);
   out.put(c.stability_probability);
   out.put(c.objective_mean);
@@ -146,6 +149,7 @@ void get(ByteReader& in, GammaCandidate& c) {
   in.get(c.hull_spectral_radius);
   in.get(c.extrapolation_margin);
   in.get(c.margin_refused);
+  in.get(c.uncovered);
   in.get(c.spectral_radius_mean);
   in.get(c.stability_probability);
   in.get(c.objective_mean);
@@ -190,6 +194,7 @@ void put(ByteWriter& out, const GammaPlan& plan) {
   out.put(plan.outside_sample_hull_nodes);
   out.put(plan.margin_nodes);
   out.put(plan.margin_refused_nodes);
+  out.put(plan.low_confidence_points);
   out.put(plan.sweep);
 }
 
@@ -222,6 +227,7 @@ void get(ByteReader& in, GammaPlan& plan) {
   in.get(plan.outside_sample_hull_nodes);
   in.get(plan.margin_nodes);
   in.get(plan.margin_refused_nodes);
+  in.get(plan.low_confidence_points);
   in.get(plan.sweep);
 }
 

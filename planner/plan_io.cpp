@@ -81,7 +81,7 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
          "stability_probability,objective_mean,objective_sd,interpolated,sample_box_excess_deg,"
          "outside_sample_box,sample_hull_distance_deg,hull_spectral_radius,extrapolation_margin,"
-         "margin_refused\n";
+         "margin_refused,uncovered\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -115,7 +115,8 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       const bool margin = std::isfinite(c.extrapolation_margin);
       out << ',' << number(rad_to_deg(c.sample_hull_distance_rad)) << ','
           << number(c.hull_spectral_radius) << ',' << number(c.extrapolation_margin) << ','
-          << (margin ? format_bool(c.margin_refused) : "") << '\n';
+          << (margin ? format_bool(c.margin_refused) : "") << ','
+          << (std::isfinite(c.sample_hull_distance_rad) ? format_bool(c.uncovered) : "") << '\n';
     }
   }
   return out.str();
@@ -201,6 +202,7 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["outside_sample_hull_nodes"] = plan.outside_sample_hull_nodes;
   root["margin_nodes"] = plan.margin_nodes;
   root["margin_refused_nodes"] = plan.margin_refused_nodes;
+  root["low_confidence_points"] = plan.low_confidence_points;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;
   root["message"] = plan.message;
@@ -257,6 +259,8 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
     entry["gamma0_reason"] = zero ? to_string(zero->reason) : "not_on_grid";
     entry["per_point_best_gamma_deg"] = json_number(
         point.per_point_best >= 0 ? rad_to_deg(row[point.per_point_best].gamma_rad) : kNan);
+    entry["low_confidence"] = point.low_confidence();
+    entry["uncovered_gammas"] = point.uncovered_nodes;
     if (point.chosen >= 0) {
       const auto& c = row[point.chosen];
       entry["best_gamma_deg"] = rad_to_deg(c.gamma_rad);

@@ -42,6 +42,7 @@ ReachAtPosture reach_from_map(const idw::PostureMap& map) {
     reach.hull_nearest_q = hull.nearest_q;
     reach.nearest_sample_distance_rad = prediction.nearest_distance_rad;
     reach.far = prediction.far;
+    reach.far_distance_rad = map.far_distance_rad();
     if (map.settings().method == idw::MapMethod::kGaussianProcess) {
       reach.relative_sd = prediction.max_relative_std;
     }

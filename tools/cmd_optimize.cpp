@@ -127,6 +127,24 @@ void setup(CLI::App& root) {
               ? "refused (gamma.extrapolation = \"refuse\")"
               : "kept and flagged (gamma.extrapolation = \"flag\")");
     }
+    if (plan.low_confidence_points > 0) {
+      std::string ids;
+      for (const auto& point : plan.points) {
+        if (point.low_confidence()) {
+          ids += (ids.empty() ? "" : ", ") + std::to_string(plan.path[point.point].id);
+        }
+      }
+      std::fprintf(stderr,
+                   "redmill: warning: %d points have gamma values whose posture lies farther from "
+                   "the map samples' hull than half the far distance (%.3g deg): their plan "
+                   "compares the chosen gamma with an extrapolation (low confidence; measure "
+                   "there, `campaign design`): points %s (summary.json per_point low_confidence, "
+                   "gamma_sweep.csv uncovered)\n",
+                   plan.low_confidence_points,
+                   planner::GammaCandidate::kUncoveredFarFraction * run.map->far_distance_rad() *
+                       180.0 / kPi,
+                   ids.c_str());
+    }
     // The output folder is replaced whole: all of this run's files or all of the previous run's.
     unwrap(
         write_folder_atomically(*out, [&](const std::filesystem::path& folder) -> Expected<void> {

@@ -65,18 +65,20 @@ inline cellsim::PaperCell cell_of(const Campaign& campaign) {
   return cell;
 }
 
-// The 15 points of Table 1, tool axis +z, each a slot fed along base x (the bundled `redmill
-// optimize` example's path before it became the APT slots fed along +y_base; with that feed the
-// oriented cell's regret is not yet within bounds: docs/optimizer.md "Regret against the ground
-// truth").
-inline std::vector<planner::ClPoint> demo_path(const cellsim::PaperCell& cell) {
+// The demo's feed: the slots of datasets/paper_cell/slots.apt run along +y_base through the
+// points. The regret tables also give the feed along base x (the demo's path before slots.apt).
+inline Eigen::Vector3d demo_feed() { return Eigen::Vector3d::UnitY(); }
+
+// The 15 points of Table 1, tool axis +z, each a slot fed along `feed` (workpiece frame).
+inline std::vector<planner::ClPoint> demo_path(const cellsim::PaperCell& cell,
+                                               const Eigen::Vector3d& feed = demo_feed()) {
   std::vector<planner::ClPoint> path;
   for (const auto& point : cell.points) {
     planner::ClPoint cl;
     cl.id = point.id;
     cl.position_m = point.position_m;
     cl.axis = Eigen::Vector3d::UnitZ();
-    cl.feed_direction = Eigen::Vector3d::UnitX();
+    cl.feed_direction = feed;
     path.push_back(cl);
   }
   return path;
@@ -95,10 +97,11 @@ inline planner::GammaSearchOptions demo_options(const cellsim::PaperCell& cell, 
 // Inputs of a plan on `map` with the default uncertainty (draws when the map has variance).
 inline planner::PlannerInputs map_plan_inputs(const cellsim::PaperCell& cell,
                                               const idw::PostureMap& map,
-                                              const planner::GammaSearchOptions& options) {
+                                              const planner::GammaSearchOptions& options,
+                                              const Eigen::Vector3d& feed = demo_feed()) {
   planner::PlannerInputs inputs;
   inputs.robot = &cell.robot;
-  inputs.path = demo_path(cell);
+  inputs.path = demo_path(cell, feed);
   inputs.job = paper_cut();
   inputs.modes = planner::modes_from_map(map);
   inputs.reach = planner::reach_from_map(map);
@@ -110,10 +113,11 @@ inline planner::PlannerInputs map_plan_inputs(const cellsim::PaperCell& cell,
 }
 
 // The truth's inputs on the demo path (no map needed).
-inline planner::PlannerInputs truth_inputs(const cellsim::PaperCell& cell) {
+inline planner::PlannerInputs truth_inputs(const cellsim::PaperCell& cell,
+                                           const Eigen::Vector3d& feed = demo_feed()) {
   planner::PlannerInputs inputs;
   inputs.robot = &cell.robot;
-  inputs.path = demo_path(cell);
+  inputs.path = demo_path(cell, feed);
   inputs.job = paper_cut();
   inputs.modes = cell_truth_modes(cell);
   inputs.response = planner::dynamic_response_evaluator();
@@ -364,13 +368,15 @@ struct RegretRun {
   bool uncertainty = false;
   int low_probability_nodes = 0;
   int extrapolated_nodes = 0;
+  int margin_refused_nodes = 0;  // made infeasible by the extrapolation margin
   planner::GammaPlan plan;
 };
 
 inline Expected<RegretRun> map_regret(const cellsim::PaperCell& cell, const idw::PostureMap& map,
                                       const planner::GammaSearchOptions& options,
-                                      const planner::GammaPlan& truth) {
-  auto plan = planner::plan_gamma(map_plan_inputs(cell, map, options), options);
+                                      const planner::GammaPlan& truth,
+                                      const Eigen::Vector3d& feed = demo_feed()) {
+  auto plan = planner::plan_gamma(map_plan_inputs(cell, map, options, feed), options);
   if (!plan) return tl::unexpected(plan.error());
   if (!plan->success) return fail("plan: " + plan->message);
   RegretRun run;
@@ -381,8 +387,45 @@ inline Expected<RegretRun> map_regret(const cellsim::PaperCell& cell, const idw:
   run.uncertainty = plan->uncertainty;
   run.low_probability_nodes = plan->low_probability_nodes;
   run.extrapolated_nodes = plan->extrapolated_nodes;
+  run.margin_refused_nodes = plan->margin_refused_nodes;
   run.plan = std::move(*plan);
   return run;
+}
+
+// Rounds of `campaign design` from nothing: `budgets[0]` maximin postures, then a round of
+// budgets[r] more per entry, either maximin around those measured (`campaign design` without a
+// map) or by variance on the map `optimize` would build of those measured (`campaign design --map
+// M --job J`: the auto map; one without variance gets maximin around its samples, as the command
+// does). Each round's postures are simulated with the earlier ones and processed; returns the
+// campaign after every round.
+enum class DesignRounds { kMaximin, kVariance };
+inline Expected<std::vector<ProcessedCampaign>> design_rounds(
+    const cellsim::PaperCell& cell, const planner::GammaSearchOptions& options, DesignRounds kind,
+    const std::vector<int>& budgets, const Eigen::Vector3d& feed = demo_feed()) {
+  planner::CampaignDesignOptions design;
+  design.gamma = options;
+  const auto path = demo_path(cell, feed);
+  std::vector<cellsim::RequestedPosture> measured;
+  std::vector<ProcessedCampaign> out;
+  for (std::size_t r = 0; r < budgets.size(); ++r) {
+    design.budget = budgets[r];
+    Expected<planner::CampaignDesign> picked = fail("");
+    if (kind == DesignRounds::kVariance && !out.empty()) {
+      auto map = campaign_map(out.back(), RegretMap::kAuto);
+      if (!map) return tl::unexpected(map.error());
+      picked = planner::design_campaign(cell.robot, path, *map, paper_cut(), design);
+    } else {
+      picked = planner::design_campaign(cell.robot, path, design);
+    }
+    if (!picked) return tl::unexpected(picked.error());
+    for (const auto& p : picked->postures) design.measured.push_back(p.q);
+    const auto requested = requested_postures(picked->postures);
+    measured.insert(measured.end(), requested.begin(), requested.end());
+    auto processed = simulate_campaign(cell, measured);
+    if (!processed) return tl::unexpected(processed.error());
+    out.push_back(std::move(*processed));
+  }
+  return out;
 }
 
 // Per point: the truth's best gamma and objective, the plan's per-point best gamma and its true

@@ -59,11 +59,13 @@ testing::RegretRun auto_regret(const testing::ProcessedCampaign& processed,
   std::printf(
       "%s (%s cell, %zu postures, map %s, far distance %.1f deg): regret %.3f %% (smoothed path "
       "%.3f %%), worst point %d at %.2f %%, %d of %d points at the true best, %d truly unstable "
-      "picks, %d extrapolated and %d low-probability nodes\n",
+      "picks, %d extrapolated and %d low-probability nodes (%d by the extrapolation margin), %d "
+      "low-confidence points\n",
       name.c_str(), cellsim::to_string(b.cell.dynamics.model), processed.samples.size(),
       testing::chosen_method(*map).c_str(), rad_to_deg(map->far_distance_rad()), 100 * r.regret,
       100 * run->smoothed.regret, r.worst_point, 100 * r.worst_point_regret, r.exact_picks,
-      r.points, r.unstable_picks, run->extrapolated_nodes, run->low_probability_nodes);
+      r.points, r.unstable_picks, run->extrapolated_nodes, run->low_probability_nodes,
+      run->margin_refused_nodes, run->plan.low_confidence_points);
   EXPECT_EQ(r.points, static_cast<int>(b.truth.candidates.size())) << name;
   EXPECT_EQ(r.unstable_picks, 0) << name;
   EXPECT_EQ(run->smoothed.unstable_picks, 0) << name;
@@ -127,12 +129,10 @@ TEST(PlanRegret, EighteenPosturesOverFivePointsAndThreeGammas) {
   const Bundled& b = bundled();
   std::vector<std::pair<std::string, std::vector<testing::GridPosture>>> campaigns = {
       {"6 points x {-40, 0, 40}", testing::grid_postures({0, 3, 6, 9, 12, 14}, {-40, 0, 40})}};
-  // Random ones whose gammas reach both ends of the grid: on the oriented cell the best gamma of
-  // points 5, 10 and 15 lies at the edge of the range (45 deg), and a campaign whose largest gamma
-  // is 30 deg leaves it to extrapolation. Seed 1 of these is a known limit on the oriented cell
-  // (no sample above 20 deg at those three points; regret 13.7 %), not tested here:
-  // docs/optimizer.md "Regret against the ground truth".
-  for (std::uint64_t seed : {2, 3}) {
+  // Random ones whose gammas reach both ends of the grid. Seed 1 was a limit with the feed along
+  // base x (no sample above 20 deg at points 5, 10 and 15, whose best gamma was 45 deg there:
+  // 13.7 %); with the demo's feed along +y the best gamma is 10-20 deg everywhere.
+  for (std::uint64_t seed : {1, 2, 3}) {
     campaigns.push_back({"random 18 spanning gamma, seed " + std::to_string(seed),
                          testing::random_postures(seed, 18, 5, 3, true)});
   }
@@ -148,21 +148,23 @@ TEST(PlanRegret, EighteenPosturesOverFivePointsAndThreeGammas) {
 
 TEST(PlanRegret, TwentyPosturesByCampaignDesign) {
   const Bundled& b = bundled();
-  CampaignDesignOptions design;
-  design.gamma = b.options;
-  std::vector<cellsim::RequestedPosture> measured;
-  for (int budget : {8, 4, 4, 4}) {  // 8 maximin postures, then three rounds of 4
-    design.budget = budget;
-    auto picked = design_campaign(b.cell.robot, testing::demo_path(b.cell), design);
-    ASSERT_TRUE(picked.has_value()) << picked.error().message;
-    for (const auto& p : picked->postures) design.measured.push_back(p.q);
-    const auto requested = testing::requested_postures(picked->postures);
-    measured.insert(measured.end(), requested.begin(), requested.end());
-  }
-  ASSERT_EQ(measured.size(), 20u);
-  auto processed = testing::simulate_campaign(b.cell, measured);
-  ASSERT_TRUE(processed.has_value()) << processed.error().message;
-  auto_regret(*processed, "campaign design, 8 + 3 x 4");
+  // 8 maximin postures, then three rounds of 4 around those measured.
+  auto rounds =
+      testing::design_rounds(b.cell, b.options, testing::DesignRounds::kMaximin, {8, 4, 4, 4});
+  ASSERT_TRUE(rounds.has_value()) << rounds.error().message;
+  ASSERT_EQ(rounds->back().samples.size(), 20u);
+  auto_regret(rounds->back(), "campaign design, 8 + 3 x 4 maximin");
+}
+
+TEST(PlanRegret, TwentyPosturesByTheVarianceDesign) {
+  const Bundled& b = bundled();
+  // The same 8 maximin postures, then three rounds of 4 by the variance design on the map of
+  // those measured (`campaign design --map M --job J`).
+  auto rounds =
+      testing::design_rounds(b.cell, b.options, testing::DesignRounds::kVariance, {8, 4, 4, 4});
+  ASSERT_TRUE(rounds.has_value()) << rounds.error().message;
+  ASSERT_EQ(rounds->back().samples.size(), 20u);
+  auto_regret(rounds->back(), "campaign design, 8 maximin + 3 x 4 variance");
 }
 
 }  // namespace
