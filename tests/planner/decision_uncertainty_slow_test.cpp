@@ -126,6 +126,10 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
         worst_margin = std::max(worst_margin, node.extrapolation_margin);
       }
       EXPECT_FALSE(node.outside_sample_box);  // the box cap is off by default
+      // Uncovered: farther from the hull than half the map's far distance.
+      EXPECT_EQ(node.uncovered,
+                node.sample_hull_distance_rad >
+                    GammaCandidate::kUncoveredFarFraction * c.map.far_distance_rad());
       if (rho_true >= 1.0) {
         ++truly_unstable;
         most_probable_unstable = std::max(most_probable_unstable, node.stability_probability);
@@ -146,12 +150,20 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
   EXPECT_GT(plan->margin_nodes, 0);
   EXPECT_GT(plan->margin_refused_nodes, 0);  // point 1 at gamma 45 deg among them
   EXPECT_EQ(plan->outside_sample_box_nodes, 0);
+  int low_confidence = 0;
+  for (const auto& point : plan->points) {
+    int uncovered = 0;
+    for (const auto& node : plan->candidates[point.point]) uncovered += node.uncovered ? 1 : 0;
+    EXPECT_EQ(point.uncovered_nodes, uncovered);
+    low_confidence += point.low_confidence() ? 1 : 0;
+  }
+  EXPECT_EQ(plan->low_confidence_points, low_confidence);
   std::printf(
       "calibration, 18 postures, %d nodes (%d truly unstable, the most probable of them at %.3f; "
       "%d outside the campaign's joint box; %d outside the samples' hull, %d of them with an "
-      "extrapolation margin, largest %.3f, %d made infeasible by it):\n",
+      "extrapolation margin, largest %.3f, %d made infeasible by it; %d low-confidence points):\n",
       nodes, truly_unstable, most_probable_unstable, outside, plan->outside_sample_hull_nodes,
-      plan->margin_nodes, worst_margin, plan->margin_refused_nodes);
+      plan->margin_nodes, worst_margin, plan->margin_refused_nodes, low_confidence);
   for (int b = 0; b < 4; ++b) {
     std::printf("  P in [%.2f, %.2f): %d nodes, %.3f truly stable\n", edges[b],
                 std::min(1.0, edges[b + 1]), count[b],
