@@ -231,11 +231,13 @@ struct GammaCandidate {
   double extrapolation_margin = std::numeric_limits<double>::quiet_NaN();
   // The margin took the stability probability below the minimum; without it the node met it.
   bool margin_refused = false;
-  // Farther from the samples' hull than half the map's far distance (kUncoveredFarFraction): the
-  // map's prediction here, objective included, is an extrapolation beyond what the sampling
-  // resolves (the point's plan is low confidence, PointPlan::uncovered_nodes).
+  // Farther from the samples' hull than the map's far distance (kUncoveredFarFraction of it): the
+  // map's prediction here, objective included, is an extrapolation in every direction (such a
+  // node is also beyond the far distance from every sample, so extrapolated); the point's plan is
+  // low confidence (PointPlan::uncovered_nodes). Half the far distance flagged every point of the
+  // dense bundled campaign (its gamma = +-45 deg nodes lie 3-7 deg outside, far distance 7.1 deg).
   bool uncovered = false;
-  static constexpr double kUncoveredFarFraction = 0.5;
+  static constexpr double kUncoveredFarFraction = 1.0;
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for

@@ -136,7 +136,7 @@ void setup(CLI::App& root) {
       }
       std::fprintf(stderr,
                    "redmill: warning: %d points have gamma values whose posture lies farther from "
-                   "the map samples' hull than half the far distance (%.3g deg): their plan "
+                   "the map samples' hull than the far distance (%.3g deg): their plan "
                    "compares the chosen gamma with an extrapolation (low confidence; measure "
                    "there, `campaign design`): points %s (summary.json per_point low_confidence, "
                    "gamma_sweep.csv uncovered)\n",

@@ -12,6 +12,7 @@
 #include "planner/plan_io.hpp"
 #include "planner/planner_models.hpp"
 #include "planner/posture_map_source.hpp"
+#include "planner/sample_hull.hpp"
 #include "robot/robot_io.hpp"
 #include "robot/robot_record.hpp"
 #include "stability/forced_response.hpp"
@@ -127,7 +128,7 @@ TEST(MapReach, ANodeSixtyDegreesFromEverySampleIsRefusedOrFlagged) {
     options.extrapolation = mode;
     auto plan = plan_gamma(inputs, options);
     ASSERT_TRUE(plan.has_value()) << plan.error().message;
-    int far = 0, near = 0;
+    int far = 0, near = 0, uncovered = 0;
     for (const auto& c : plan->candidates[0]) {
       ASSERT_TRUE(c.has_q) << c.gamma_rad;
       double nearest = std::numeric_limits<double>::infinity();
@@ -136,6 +137,14 @@ TEST(MapReach, ANodeSixtyDegreesFromEverySampleIsRefusedOrFlagged) {
       }
       EXPECT_NEAR(c.map_nearest_sample_distance_rad, nearest, 1e-12);
       EXPECT_TRUE(std::isnan(c.map_relative_sd));  // IDW: no variance
+      // Uncovered: farther from the samples' hull than the far distance, hence extrapolated.
+      const double hull = distance_to_sample_hull(shifted, c.q, settings.idw.metric).distance_rad;
+      EXPECT_NEAR(c.sample_hull_distance_rad, hull, 1e-12);
+      EXPECT_EQ(c.uncovered, hull > deg_to_rad(30.0)) << rad_to_deg(c.gamma_rad);
+      if (c.uncovered) {
+        EXPECT_TRUE(c.extrapolated);
+      }
+      uncovered += c.uncovered ? 1 : 0;
       if (nearest >= deg_to_rad(55.0)) {
         ++far;
         EXPECT_TRUE(c.extrapolated) << rad_to_deg(c.gamma_rad);
@@ -148,6 +157,10 @@ TEST(MapReach, ANodeSixtyDegreesFromEverySampleIsRefusedOrFlagged) {
     }
     EXPECT_GE(far, 1);
     EXPECT_GE(near, 1);
+    EXPECT_GE(uncovered, 1);  // gamma -40 deg: 60 deg from the shifted samples
+    EXPECT_EQ(plan->points[0].uncovered_nodes, uncovered);
+    EXPECT_TRUE(plan->points[0].low_confidence());
+    EXPECT_EQ(plan->low_confidence_points, 1);
     EXPECT_GE(plan->extrapolated_nodes, far);
     EXPECT_EQ(plan->points[0].removed[static_cast<int>(Constraint::kExtrapolated)],
               mode == Extrapolation::kRefuse ? plan->extrapolated_nodes : 0);
