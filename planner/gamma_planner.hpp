@@ -86,6 +86,12 @@ struct MapReach {
   // Oriented map: how many of its modes the nearest sample lacks (a posture of the campaign that
   // lost them; they come from samples farther away).
   int modes_missing_at_nearest = 0;
+  // How far the posture lies outside the convex hull of the samples' joint vectors (map metric,
+  // rad; planner/sample_hull.hpp), 0 inside, and the hull's point nearest it (q inside).
+  double sample_hull_distance_rad = 0.0;
+  robot::JointVector hull_nearest_q = robot::JointVector::Zero();
+  // The map's far distance (map metric, rad; infinite when unknown).
+  double far_distance_rad = std::numeric_limits<double>::infinity();
 };
 using ReachAtPosture = std::function<MapReach(const robot::JointVector&)>;
 
@@ -155,6 +161,18 @@ struct GammaSearchOptions {
   // kOutsideBoxStabilityProbability (>= 0).
   double sample_box_margin_rad = deg_to_rad(360.0);  // off by default (no node is that far out)
   static constexpr double kOutsideBoxStabilityProbability = 0.25;
+  // The extrapolation margin (docs/design.md "Uncertainty to the decision"): at a node outside
+  // the convex hull of the map's samples (MapReach::sample_hull_distance_rad above
+  // kHullToleranceRad) whose point prediction is stable, the map is also asked at the hull's
+  // nearest point; the change of the spectral radius between the two, |rho(q) - rho(q_hull)|,
+  // is what the prediction owes to extrapolation, and a draw counts as stable only when its rho
+  // plus that margin is below 1. Draws only (point values are not changed). false = off.
+  bool hull_margin = true;
+  // Closer to the hull than this (map metric) a node is taken as inside: the sag of the path's
+  // posture surface between dense samples, where the margin is negligible (measured at most
+  // 0.07 per degree of hull distance on the synthetic cell) and one more SDM solve per node
+  // would not be.
+  static constexpr double kHullToleranceRad = deg_to_rad(0.25);
   // Uncertainty to the decision (PlannerInputs::mode_draws, planner/node_uncertainty.hpp): joint
   // posterior draws of the modes per node (0 = off; else >= 2, at most kMaxUncertaintyDraws).
   int uncertainty_draws = 32;
@@ -209,6 +227,21 @@ struct GammaCandidate {
   double sample_box_excess_rad = std::numeric_limits<double>::quiet_NaN();
   bool outside_sample_box = false;
   int map_modes_missing = 0;  // MapReach::modes_missing_at_nearest
+  // MapReach::sample_hull_distance_rad (NaN when not evaluated), the point spectral radius at the
+  // hull's nearest point and the extrapolation margin |rho - hull rho| (NaN when not computed:
+  // inside the hull, point-unstable, without draws or with GammaSearchOptions::hull_margin off).
+  double sample_hull_distance_rad = std::numeric_limits<double>::quiet_NaN();
+  double hull_spectral_radius = std::numeric_limits<double>::quiet_NaN();
+  double extrapolation_margin = std::numeric_limits<double>::quiet_NaN();
+  // The margin took the stability probability below the minimum; without it the node met it.
+  bool margin_refused = false;
+  // Farther from the samples' hull than the map's far distance (kUncoveredFarFraction of it): the
+  // map's prediction here, objective included, is an extrapolation in every direction (such a
+  // node is also beyond the far distance from every sample, so extrapolated); the point's plan is
+  // low confidence (PointPlan::uncovered_nodes). Half the far distance flagged every point of the
+  // dense bundled campaign (its gamma = +-45 deg nodes lie 3-7 deg outside, far distance 7.1 deg).
+  bool uncovered = false;
+  static constexpr double kUncoveredFarFraction = 1.0;
   // Uncertainty (planner/node_uncertainty.hpp; NaN when the map has no variance or the node was
   // not evaluated): the mean spectral radius over the draws, the fraction of draws with rho < 1,
   // the objective's mean and sd over the stable draws (computed for the nodes that compete for
@@ -234,6 +267,10 @@ struct PointPlan {
   int gamma_zero = -1;          // the candidate at gamma = 0, if on the grid
   double joint_jump_rad = 0.0;  // from the previous point's chosen solution (0 for the first)
   std::array<int, kConstraintCount> removed{};  // candidates removed per constraint
+  // Nodes of the point with GammaCandidate::uncovered: the plan could not compare them with the
+  // chosen gamma on the map's evidence (a low-confidence point when > 0).
+  int uncovered_nodes = 0;
+  bool low_confidence() const { return uncovered_nodes > 0; }
 };
 
 // What a plan was made with, recorded in its outputs (plan_io.hpp) so that `redmill export` can
@@ -300,6 +337,13 @@ struct GammaPlan {
   // map_modes_missing > 0): predicted there from samples farther away.
   int missing_mode_nodes = 0;
   int capped_probability_nodes = 0;
+  // Nodes outside the samples' convex hull, those given an extrapolation margin, and those of
+  // them the margin made infeasible (stability probability below the minimum, reason kUnstable,
+  // that would have met it without the margin: counted in low_probability_nodes too).
+  int outside_sample_hull_nodes = 0;
+  int margin_nodes = 0;
+  int margin_refused_nodes = 0;
+  int low_confidence_points = 0;  // points with PointPlan::low_confidence()
   SweepStats sweep;
 
   std::string brief_report() const;

@@ -80,7 +80,8 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       << kPathColumns
       << ",nearest_sample_distance_deg,map_relative_sd,extrapolated,spectral_radius_mean,"
          "stability_probability,objective_mean,objective_sd,interpolated,sample_box_excess_deg,"
-         "outside_sample_box\n";
+         "outside_sample_box,sample_hull_distance_deg,hull_spectral_radius,extrapolation_margin,"
+         "margin_refused,uncovered\n";
   for (std::size_t p = 0; p < plan.candidates.size(); ++p) {
     for (const auto& c : plan.candidates[p]) {
       out << path[p].id << ',' << number(rad_to_deg(c.gamma_rad)) << ','
@@ -109,7 +110,13 @@ std::string gamma_sweep_csv(const GammaPlan& plan, const std::vector<ClPoint>& p
       // The sampled joint box (empty where the map was not asked).
       const bool boxed = std::isfinite(c.sample_box_excess_rad);
       out << ',' << number(rad_to_deg(c.sample_box_excess_rad)) << ','
-          << (boxed ? format_bool(c.outside_sample_box) : "") << '\n';
+          << (boxed ? format_bool(c.outside_sample_box) : "");
+      // The samples' convex hull and the extrapolation margin (empty where not computed).
+      const bool margin = std::isfinite(c.extrapolation_margin);
+      out << ',' << number(rad_to_deg(c.sample_hull_distance_rad)) << ','
+          << number(c.hull_spectral_radius) << ',' << number(c.extrapolation_margin) << ','
+          << (margin ? format_bool(c.margin_refused) : "") << ','
+          << (std::isfinite(c.sample_hull_distance_rad) ? format_bool(c.uncovered) : "") << '\n';
     }
   }
   return out.str();
@@ -192,6 +199,11 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
   root["outside_sample_box_nodes"] = plan.outside_sample_box_nodes;
   root["missing_mode_nodes"] = plan.missing_mode_nodes;
   root["capped_probability_nodes"] = plan.capped_probability_nodes;
+  root["hull_margin"] = options.hull_margin;
+  root["outside_sample_hull_nodes"] = plan.outside_sample_hull_nodes;
+  root["margin_nodes"] = plan.margin_nodes;
+  root["margin_refused_nodes"] = plan.margin_refused_nodes;
+  root["low_confidence_points"] = plan.low_confidence_points;
   root["success"] = plan.success;
   root["cancelled"] = plan.cancelled;
   root["message"] = plan.message;
@@ -248,6 +260,8 @@ std::string summary_json(const GammaPlan& plan, const std::vector<ClPoint>& path
     entry["gamma0_reason"] = zero ? to_string(zero->reason) : "not_on_grid";
     entry["per_point_best_gamma_deg"] = json_number(
         point.per_point_best >= 0 ? rad_to_deg(row[point.per_point_best].gamma_rad) : kNan);
+    entry["low_confidence"] = point.low_confidence();
+    entry["uncovered_gammas"] = point.uncovered_nodes;
     if (point.chosen >= 0) {
       const auto& c = row[point.chosen];
       entry["best_gamma_deg"] = rad_to_deg(c.gamma_rad);
