@@ -109,11 +109,11 @@ HullDistance distance_to_sample_hull(const std::vector<robot::JointVector>& samp
   }
   out.distance_rad = x.norm();
   out.nearest_q = q;
+  const double total = sum_of(weight);
   for (std::size_t k = 0; k < set.size(); ++k) {
     for (int j = 0; j < kJoints; ++j) {
       if (metric.joint_weights[j] > 0.0) {
-        out.nearest_q[j] +=
-            weight[k] / sum_of(weight) * points[set[k]][j] / metric.joint_weights[j];
+        out.nearest_q[j] += weight[k] / total * points[set[k]][j] / metric.joint_weights[j];
       }
     }
   }

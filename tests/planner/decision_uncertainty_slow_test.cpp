@@ -126,7 +126,7 @@ TEST(DecisionUncertainty, NoNodeTrulyUnstableIsConfidentlyStableAndTheTableIsPri
         worst_margin = std::max(worst_margin, node.extrapolation_margin);
       }
       EXPECT_FALSE(node.outside_sample_box);  // the box cap is off by default
-      // Uncovered: farther from the hull than half the map's far distance.
+      // Uncovered: farther from the hull than the map's far distance (kUncoveredFarFraction).
       EXPECT_EQ(node.uncovered,
                 node.sample_hull_distance_rad >
                     GammaCandidate::kUncoveredFarFraction * c.map.far_distance_rad());
